@@ -1,0 +1,7 @@
+# One Google Benchmark executable per file: bench/<name>.cpp -> bin/bench_<name>.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(bench_${name} ${source})
+  target_link_libraries(bench_${name} PRIVATE stepaside_eval benchmark::benchmark benchmark::benchmark_main stepaside_warnings)
+endforeach()

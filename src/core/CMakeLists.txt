@@ -1,0 +1,3 @@
+stepaside_library(stepaside_core
+  SOURCES occupancy_grid.cpp
+  DEPS Eigen3::Eigen)

@@ -1,0 +1,115 @@
+#pragma once
+// The people in a scenario: social-force walkers that go to their goals and react to each other,
+// to walls and to the robot (Helbing & Molnar 1995 driving term, Moussaid et al. 2009
+// interaction force, as in pedsim/lightsfm; parameters in docs/simulator.md); scripted walkers
+// that follow their path and react to nothing (the person who does not yield); and replays of
+// recorded trajectories, interpolated in time.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/occupancy_grid.hpp"
+#include "core/random.hpp"
+#include "core/time.hpp"
+#include "sim/person_body.hpp"
+
+namespace stepaside::sim {
+
+struct SocialForceConfig {
+  double tau = 0.5;               ///< s, relaxation time of the driving term
+  double desired_weight = 2.0;    ///< weight of the driving force (lightsfm forceFactorDesired)
+  double social_weight = 2.1;     ///< weight of the person-person force (forceFactorSocial)
+  double lambda = 2.0;            ///< Moussaid: weight of the relative velocity in I
+  double gamma = 0.35;            ///< Moussaid: B = gamma * |I|
+  double n = 2.0;                 ///< Moussaid: angular width of the turn term
+  double n_prime = 3.0;           ///< Moussaid: angular width of the speed term
+  double obstacle_weight = 10.0;  ///< weight of the wall force (forceFactorObstacle)
+  double obstacle_sigma = 0.2;    ///< m, range of the wall force
+  double robot_weight = 2.1;      ///< the robot repels people like a person of its radius
+  double max_speed_factor = 1.3;  ///< speed cap as a multiple of the preferred speed
+  double goal_tolerance = 0.3;    ///< m, a waypoint counts as reached within this distance
+
+  template <class V>
+  void visit(V& v) {
+    v("tau", tau, "relaxation time of the driving term, s");
+    v("desired_weight", desired_weight, "weight of the driving force");
+    v("social_weight", social_weight, "weight of the person-person interaction force");
+    v("lambda", lambda, "weight of relative velocity in the interaction vector");
+    v("gamma", gamma, "interaction range scale: B = gamma * |I|");
+    v("n", n, "angular width of the turning term");
+    v("n_prime", n_prime, "angular width of the deceleration term");
+    v("obstacle_weight", obstacle_weight, "weight of the wall force");
+    v("obstacle_sigma", obstacle_sigma, "range of the wall force, m");
+    v("robot_weight", robot_weight, "weight of the robot's interaction force on people");
+    v("max_speed_factor", max_speed_factor, "speed cap as a multiple of the preferred speed");
+    v("goal_tolerance", goal_tolerance, "distance at which a waypoint counts as reached, m");
+  }
+};
+
+/// One person of a scenario, as the scenario loader resolved it.
+struct HumanSpec {
+  enum class Model { kSocialForce, kScripted, kReplay };
+  Model model = Model::kSocialForce;
+  std::int32_t id = 1;                   ///< 1-based, unique in the scenario
+  double height = 1.75;                  ///< m
+  double radius = 0.25;                  ///< m, footprint for collisions and social force
+  // kSocialForce and kScripted:
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> waypoints;  ///< the last one is the goal
+  double speed = 1.3;                    ///< preferred walking speed, m/s
+  double start_time = 0.0;               ///< s; stands at `start` until then
+  bool remain_at_goal = false;           ///< stay standing at the goal (else leave the scene)
+  // kReplay: positions at times (already in the scenario's frame and clock), linearly
+  // interpolated; the person is in the scene only between the first and last sample.
+  std::vector<std::pair<Time, Eigen::Vector2d>> samples;
+};
+
+/// What the simulator knows about a person at an instant.
+struct PersonState {
+  std::int32_t id = 1;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  double heading = 0.0;
+  double radius = 0.25;
+  bool present = false;   ///< in the scene now (not yet started counts as present, standing)
+  bool arrived = false;   ///< reached the goal (or the replay ended)
+  Time arrival_time = std::numeric_limits<double>::quiet_NaN();
+  double path_length = 0.0;  ///< m walked so far
+};
+
+/// The robot as people see it: a disc that moves.
+struct RobotDisc {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  double radius = 0.4;
+};
+
+class Crowd {
+ public:
+  /// `obstacles`: distance to static obstacles (walls, boxes, pillars) for the wall force.
+  Crowd(std::vector<HumanSpec> humans, const DistanceField* obstacles,
+        const SocialForceConfig& config, std::uint64_t seed);
+
+  /// Advances every person from t to t + dt. `robot` is null when the robot is absent
+  /// (the counterfactual run) or invisible to people.
+  void step(Time t, double dt, const RobotDisc* robot);
+
+  const std::vector<PersonState>& people() const { return people_; }
+  /// Shapes for the LiDAR, one per person in people() order (absent people flagged).
+  std::vector<PersonBody> bodies() const;
+
+ private:
+  std::vector<HumanSpec> specs_;
+  const DistanceField* obstacles_;
+  SocialForceConfig config_;
+  Rng rng_;
+  std::vector<PersonState> people_;
+  // Per-person progress (current waypoint, gait phase, ...) lives in the implementation.
+  std::vector<std::size_t> next_waypoint_;
+  std::vector<double> gait_phase_;
+};
+
+}  // namespace stepaside::sim

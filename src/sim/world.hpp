@@ -1,0 +1,89 @@
+#pragma once
+// The static world the simulator casts rays into: a ROS map_server occupancy grid whose occupied
+// cells are extruded from the floor to `wall_height`, plus boxes and vertical cylinders, plus the
+// floor plane z = 0. Ray casting is exact (each surface is intersected analytically) and uses a
+// 2D grid traversal (Amanatides & Woo) over the map, so a ray's cost grows with the cells it
+// crosses, not with the size of the map.
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "core/occupancy_grid.hpp"
+#include "core/point_frame.hpp"
+
+namespace stepaside::sim {
+
+/// An upright box: centre of its volume, full edge lengths, rotation about +z.
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();
+  double yaw = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("center", center, "centre of the box volume [x, y, z], m");
+    v("size", size, "full edge lengths [x, y, z], m");
+    v("yaw", yaw, "rotation about +z, rad");
+  }
+};
+
+/// A vertical cylinder standing on the floor (a pillar, a bin).
+struct Cylinder {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double radius = 0.25;
+  double height = 1.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("center", center, "axis position [x, y], m");
+    v("radius", radius, "m");
+    v("height", height, "m, from the floor");
+  }
+};
+
+/// What a ray hit.
+struct RayHit {
+  double range = 0.0;                 ///< distance along the unit ray direction, m
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< surface normal at the hit, world frame
+  std::int32_t label = kLabelStatic;  ///< kLabelStatic or a person id
+  float reflectivity = 0.5f;          ///< surface albedo in [0, 1]
+};
+
+class StaticWorld {
+ public:
+  StaticWorld() = default;
+  /// `map` may be empty (an open floor). Walls are extruded from z = 0 to `wall_height`.
+  StaticWorld(OccupancyGrid map, double wall_height, std::vector<Box> boxes,
+              std::vector<Cylinder> cylinders);
+
+  /// Nearest hit along origin + s * dir for s in (0, max_range]; dir must be a unit vector.
+  std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                             double max_range) const;
+
+  /// True if a disc (in the ground plane) overlaps a wall, a box or a cylinder.
+  bool disc_collides(const Eigen::Vector2d& center, double radius) const;
+
+  /// Map plus boxes and cylinders rasterised into one grid (for distance queries and planning).
+  const OccupancyGrid& footprint() const { return footprint_; }
+  /// Distance from any ground-plane point to the nearest static obstacle, m.
+  const DistanceField& distance_field() const { return distance_; }
+
+  const OccupancyGrid& map() const { return map_; }
+  double wall_height() const { return wall_height_; }
+  const std::vector<Box>& boxes() const { return boxes_; }
+  const std::vector<Cylinder>& cylinders() const { return cylinders_; }
+
+ private:
+  std::optional<RayHit> cast_walls(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                   double s_min, double s_max) const;
+
+  OccupancyGrid map_;
+  double wall_height_ = 2.0;
+  std::vector<Box> boxes_;
+  std::vector<Cylinder> cylinders_;
+  OccupancyGrid footprint_;
+  DistanceField distance_;
+};
+
+}  // namespace stepaside::sim

@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# Tests that read ../shared (real recordings) skip with a message when it is absent.
+set(STEPASIDE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Reference data (optional)")
+
+# One test executable per layer, from the files in tests/<layer>/.
+function(stepaside_test_dir layer)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target stepaside_${layer}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock stepaside_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    STEPASIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STEPASIDE_SHARED_DIR="${STEPASIDE_SHARED_DIR}")
+  gtest_discover_tests(${target} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+stepaside_test_dir(core stepaside_core)
+stepaside_test_dir(formats stepaside_formats)
+stepaside_test_dir(sim stepaside_sim)
+stepaside_test_dir(eval stepaside_eval)
+
+# End-to-end: the CLI runs a scenario and headless Chromium opens its report.
+add_test(NAME report_opens_in_chromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/report_in_chromium.sh $<TARGET_FILE:stepaside>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+set_tests_properties(report_opens_in_chromium PROPERTIES LABELS integration TIMEOUT 300)
