@@ -15,17 +15,17 @@ namespace stepaside::sim {
 inline constexpr double kGravity = 9.80665;  ///< m/s^2, standard gravity
 
 struct ImuConfig {
-  double rate = 200.0;                    ///< Hz
-  double gyro_noise_density = 1.5e-4;     ///< rad/s/sqrt(Hz), white noise
-  double accel_noise_density = 1.5e-3;    ///< m/s^2/sqrt(Hz), white noise
-  double gyro_bias_random_walk = 1.0e-5;  ///< rad/s^2/sqrt(Hz)
-  double accel_bias_random_walk = 1.0e-4; ///< m/s^3/sqrt(Hz)
-  double gyro_bias_sigma = 0.005;         ///< rad/s, spread of the initial bias per axis
-  double accel_bias_sigma = 0.05;         ///< m/s^2, spread of the initial bias per axis
-  double gyro_range = 34.9;               ///< rad/s (2000 deg/s); readings clip here
-  double accel_range = 4.0 * kGravity;    ///< m/s^2; readings clip here
-  bool accel_in_g = false;                ///< report acceleration in g (the Livox driver's unit)
-  bool noise = true;                      ///< false: exact readings (tests, upper bounds)
+  double rate = 200.0;                     ///< Hz
+  double gyro_noise_density = 1.5e-4;      ///< rad/s/sqrt(Hz), white noise
+  double accel_noise_density = 1.5e-3;     ///< m/s^2/sqrt(Hz), white noise
+  double gyro_bias_random_walk = 1.0e-5;   ///< rad/s^2/sqrt(Hz)
+  double accel_bias_random_walk = 1.0e-4;  ///< m/s^3/sqrt(Hz)
+  double gyro_bias_sigma = 0.005;          ///< rad/s, spread of the initial bias per axis
+  double accel_bias_sigma = 0.05;          ///< m/s^2, spread of the initial bias per axis
+  double gyro_range = 34.9;                ///< rad/s (2000 deg/s); readings clip here
+  double accel_range = 4.0 * kGravity;     ///< m/s^2; readings clip here
+  bool accel_in_g = false;                 ///< report acceleration in g (the Livox driver's unit)
+  bool noise = true;                       ///< false: exact readings (tests, upper bounds)
   /// IMU position in the LiDAR frame (MID360: 11.0, 23.29, -44.12 mm); axes aligned.
   Eigen::Vector3d lidar_to_imu = Eigen::Vector3d(0.011, 0.02329, -0.04412);
 
