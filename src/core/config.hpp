@@ -16,8 +16,10 @@
 // Field types a visitor must accept: bool, int, double, std::string, Eigen::Vector2d,
 // Eigen::Vector3d, std::vector<double>, and nested structs that have visit() themselves.
 
+#include <Eigen/Core>
 #include <concepts>
 #include <string_view>
+#include <type_traits>
 
 namespace stepaside {
 
@@ -27,7 +29,10 @@ struct NullFieldVisitor {
   void operator()(std::string_view, T&, std::string_view) {}
 };
 
+/// A config struct. Eigen matrices have a visit() of their own (coefficient visitors), so they
+/// are excluded explicitly: they are leaf values here.
 template <class T>
-concept Visitable = requires(T& t, NullFieldVisitor& v) { t.visit(v); };
+concept Visitable = requires(T& t, NullFieldVisitor& v) { t.visit(v); } &&
+                    !std::is_base_of_v<Eigen::EigenBase<T>, T>;
 
 }  // namespace stepaside

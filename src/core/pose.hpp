@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/time.hpp"
+
 namespace stepaside {
 
 /// Wraps an angle to (-pi, pi].
@@ -68,6 +70,12 @@ struct Pose3 {
   static Pose3 interpolate(const Pose3& a, const Pose3& b, double s) {
     return {a.q.slerp(s, b.q), a.t + s * (b.t - a.t)};
   }
+};
+
+/// A pose at an instant (a trajectory sample).
+struct StampedPose {
+  Time t = 0.0;
+  Pose3 pose;
 };
 
 /// Rotation from roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll), the REP-103 fixed-axis order).

@@ -1,0 +1,146 @@
+#include "eval/sim_run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "eval/progress.hpp"
+#include "eval/run_report.hpp"
+#include "formats/sensor_log.hpp"
+#include "sim/simulator.hpp"
+
+namespace stepaside::eval {
+
+std::vector<std::string> controller_names() { return {"passive", "waypoints"}; }
+
+std::unique_ptr<sim::Controller> make_controller(const std::string& name, const sim::Scenario& scenario) {
+  if (name == "passive") return std::make_unique<sim::PassiveController>();
+  if (name == "waypoints") {
+    std::vector<Eigen::Vector2d> path = scenario.robot.path;
+    if (scenario.robot.task.kind == Task::Kind::kGoTo) path.push_back(scenario.robot.task.goal.t);
+    if (path.empty())
+      throw std::invalid_argument(fmt::format("{}: the waypoints controller needs robot.path or a goal task",
+                                              scenario.file.string()));
+    return std::make_unique<sim::WaypointsController>(path, scenario.robot.loop_path);
+  }
+  throw std::invalid_argument(fmt::format("unknown controller '{}' (available: {})", name,
+                                          fmt::join(controller_names(), ", ")));
+}
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json recording_meta(const sim::Scenario& sc, const sim::Simulator& sim, const std::string& controller) {
+  auto pose_json = [](const Pose3& p) {
+    return nlohmann::json{{"t", {p.t.x(), p.t.y(), p.t.z()}}, {"q_wxyz", {p.q.w(), p.q.x(), p.q.y(), p.q.z()}}};
+  };
+  return {{"format", "stepaside-sensor-log"},
+          {"version", 1},
+          {"scenario", sc.name},
+          {"scenario_file", sc.file.string()},
+          {"seed", sc.seed},
+          {"controller", controller},
+          {"T_base_lidar", pose_json(sim.T_base_lidar())},
+          {"T_base_imu", pose_json(sim.T_base_imu())},
+          {"lidar", {{"rate", sc.lidar.frame_rate}, {"points_per_second", sc.lidar.points_per_second}}},
+          {"imu", {{"rate", sc.imu.rate},
+                   {"accel_unit", sc.imu.accel_in_g ? "g" : "m/s^2"},
+                   {"gyro_range", sc.imu.gyro_range},
+                   {"accel_range", sc.imu.accel_range}}}};
+}
+
+struct CounterfactualPeople {
+  std::vector<sim::PersonState> final_states;
+};
+
+// The same scenario and seed with the robot removed; people RNG streams do not depend on it.
+CounterfactualPeople run_counterfactual(const sim::Scenario& sc) {
+  sim::Simulator sim(sc, {.robot_present = false, .sensors = false});
+  while (!sim.done()) sim.advance({});
+  return {sim.truth().people};
+}
+
+}  // namespace
+
+RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
+  auto controller = make_controller(options.controller, sc);
+  sim::Simulator sim(sc);
+  std::optional<formats::SensorLogWriter> recorder;
+  if (options.record_dir) recorder.emplace(*options.record_dir, recording_meta(sc, sim, controller->name()));
+
+  RunReportBuilder report(sc, sim.world(), controller->name(), sim.T_base_lidar());
+  double result_real_time_factor = 0.0;
+  ProgressBar bar(fmt::format("sim {}", sc.name), options.progress);
+  const auto wall_start = std::chrono::steady_clock::now();
+  sim::SensorData data;
+  data.truth = sim.truth();
+  data.time = sim.time();
+  report.add(data, sim.person_clearances());
+  Command cmd;
+  while (!sim.done()) {
+    data = sim.advance(cmd);
+    cmd = controller->step(data);
+    report.add(data, sim.person_clearances());
+    if (recorder) {
+      for (const auto& f : data.lidar_frames) recorder->write(f);
+      for (const auto& s : data.imu) recorder->write(s);
+      for (const auto& p : data.truth_poses) recorder->write(p);
+      for (const auto& p : data.truth.people)
+        if (p.present) recorder->write(formats::PersonSample{data.time, p.id, p.position, p.velocity});
+    }
+    bar.update(sim.time() / sc.duration, fmt::format("t={:.1f} s", sim.time()));
+  }
+  // Timing goes to the terminal, not to summary.json, which stays identical for a seed.
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  bar.finish(fmt::format("({:.1f}x real time)", sc.duration / std::max(wall, 1e-9)));
+  result_real_time_factor = sc.duration / std::max(wall, 1e-9);
+
+  const CounterfactualPeople cf = options.counterfactual ? run_counterfactual(sc) : CounterfactualPeople{};
+  nlohmann::json people = nlohmann::json::array();
+  const auto final_people = sim.truth().people;
+  for (std::size_t i = 0; i < final_people.size(); ++i) {
+    const auto& p = final_people[i];
+    nlohmann::json j{{"id", p.id},
+                     {"arrived", p.arrived},
+                     {"arrival_time_s", number_or_null(p.arrival_time)},
+                     {"path_length_m", p.path_length}};
+    if (i < cf.final_states.size()) {
+      const auto& c = cf.final_states[i];
+      j["counterfactual_arrival_time_s"] = number_or_null(c.arrival_time);
+      j["counterfactual_path_length_m"] = c.path_length;
+      j["extra_travel_time_s"] = number_or_null(p.arrival_time - c.arrival_time);
+    }
+    people.push_back(j);
+  }
+  nlohmann::json collisions = nlohmann::json::array();
+  for (const auto& c : sim.collisions())
+    collisions.push_back({{"t", c.t},
+                          {"with", c.kind == sim::CollisionEvent::Kind::kPerson ? "person" : "static"},
+                          {"person_id", c.person_id},
+                          {"where", {c.where.x(), c.where.y()}}});
+
+  RunResult result;
+  result.real_time_factor = result_real_time_factor;
+  result.summary = {{"scenario", sc.name},
+                    {"scenario_file", sc.file.string()},
+                    {"seed", sc.seed},
+                    {"controller", controller->name()},
+                    {"duration_s", sc.duration},
+                    {"collisions", collisions.size()},
+                    {"collision_events", collisions},
+                    {"min_person_clearance_m", number_or_null(sim.min_person_clearance())},
+                    {"people", people}};
+  std::filesystem::create_directories(options.out_dir);
+  result.summary_path = options.out_dir / "summary.json";
+  std::ofstream(result.summary_path) << result.summary.dump(2) << "\n";
+  result.report_path = options.out_dir / "report.html";
+  report.write(result.report_path, result.summary);
+  return result;
+}
+
+}  // namespace stepaside::eval

@@ -1,0 +1,124 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "formats/format_error.hpp"
+#include "sim/scenario.hpp"
+
+namespace stepaside::sim {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const fs::path kScenarios = fs::path(STEPASIDE_SOURCE_DIR) / "scenarios";
+
+TEST(ScenarioLoader, EveryShippedScenarioLoads) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kScenarios)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario sc = load_scenario(entry.path());
+    EXPECT_FALSE(sc.name.empty());
+    EXPECT_GT(sc.duration, 0.0);
+    EXPECT_FALSE(sc.world.map.empty()) << "every shipped scenario has a map";
+    ++count;
+  }
+  EXPECT_GE(count, 7);
+}
+
+TEST(ScenarioLoader, ReadsWhatTheFileSays) {
+  const Scenario sc = load_scenario(kScenarios / "corridor_single.yaml");
+  EXPECT_EQ(sc.name, "corridor_single");
+  EXPECT_EQ(sc.controller, "waypoints");
+  EXPECT_EQ(sc.robot.task.kind, Task::Kind::kGoTo);
+  EXPECT_DOUBLE_EQ(sc.robot.task.goal.x(), 20.0);
+  ASSERT_EQ(sc.humans.size(), 1u);
+  EXPECT_EQ(sc.humans[0].id, 1);
+  EXPECT_EQ(sc.humans[0].model, HumanSpec::Model::kSocialForce);
+  EXPECT_DOUBLE_EQ(sc.humans[0].waypoints.back().x(), -1.5);
+  EXPECT_EQ(sc.world.map.resolution, 0.05);
+}
+
+class BadScenario : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("stepaside_scn_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+    fs::copy(kScenarios / "maps", dir_ / "maps", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // The error for a scenario made of a valid base with `extra` appended to one section.
+  std::string error_of(const std::string& text) {
+    const fs::path p = dir_ / "s.yaml";
+    std::ofstream(p) << text;
+    try {
+      load_scenario(p);
+    } catch (const formats::FormatError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+const std::string kRobot = "robot:\n  start: [0, 0, 0]\n";
+
+TEST_F(BadScenario, ValidMinimalScenario) { EXPECT_EQ(error_of("duration: 5\n" + kRobot), ""); }
+
+TEST_F(BadScenario, TypoInNestedKeyNamesFileLineAndKey) {
+  const std::string e = error_of("duration: 5\n" + kRobot + "  gait:\n    frequncy: 3\n");
+  EXPECT_THAT(e, HasSubstr("s.yaml:5:5: robot.gait.frequncy: unknown key (did you mean 'frequency'?)"));
+}
+
+TEST_F(BadScenario, UnknownTopLevelKey) {
+  EXPECT_THAT(error_of("duration: 5\nsede: 3\n" + kRobot), HasSubstr("s.yaml:2:1: sede: unknown key (did you mean 'seed'?)"));
+}
+
+TEST_F(BadScenario, WrongType) {
+  EXPECT_THAT(error_of("duration: five\n" + kRobot), HasSubstr("s.yaml:1:11: duration: expected a number, got 'five'"));
+  EXPECT_THAT(error_of("duration: 5\nrobot:\n  start: 3\n"), HasSubstr("robot.start: expected a list"));
+}
+
+TEST_F(BadScenario, NanIsAnError) {
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "sensor: {range_noise: .nan}\n"),
+              HasSubstr("sensor.range_noise: expected a finite number"));
+}
+
+TEST_F(BadScenario, MissingMapFile) {
+  EXPECT_THAT(error_of("duration: 5\nworld: {map: maps/nope.yaml}\n" + kRobot),
+              HasSubstr("s.yaml:2:14: world.map: map file"));
+}
+
+TEST_F(BadScenario, MissingRequired) {
+  EXPECT_THAT(error_of(kRobot), HasSubstr("missing required key 'duration'"));
+  EXPECT_THAT(error_of("duration: 5\n"), HasSubstr("missing required key 'robot'"));
+}
+
+TEST_F(BadScenario, HumansAreChecked) {
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "humans:\n  - {model: zombie, start: [0, 0], goal: [1, 1]}\n"),
+              HasSubstr("humans[0].model: unknown model 'zombie'"));
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "humans:\n  - {start: [0, 0]}\n"),
+              HasSubstr("humans[0]: a walker needs a 'goal' or 'waypoints'"));
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "humans:\n  - {start: [0, 0], goal: [1, 1], speed: -1}\n"),
+              HasSubstr("humans[0].speed: must be positive"));
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "humans:\n  - {replay: nothing.txt, frame_period: 0.04}\n"),
+              HasSubstr("humans[0].replay: replay file"));
+}
+
+TEST_F(BadScenario, TaskNeedsOneOfStayOrGoal) {
+  EXPECT_THAT(error_of("duration: 5\nrobot:\n  start: [0, 0]\n  task: {}\n"), HasSubstr("give exactly one of"));
+  EXPECT_THAT(error_of("duration: 5\nrobot:\n  start: [0, 0]\n  task: {goal: [1, 2], stay: true}\n"),
+              HasSubstr("give exactly one of"));
+}
+
+TEST_F(BadScenario, SensorModelAndRanges) {
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "sensor: {model: velodyne}\n"), HasSubstr("unknown sensor model 'velodyne'"));
+  EXPECT_THAT(error_of("duration: 5\n" + kRobot + "sensor: {range_min: 50}\n"), HasSubstr("need 0 <= range_min < range_max"));
+}
+
+}  // namespace
+}  // namespace stepaside::sim
