@@ -12,7 +12,7 @@ namespace stepaside::formats {
 
 PedestrianFileError::PedestrianFileError(const std::string& file, int line,
                                          const std::string& problem)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + problem),
+    : FormatError(file + ":" + std::to_string(line) + ": " + problem),
       file_(file),
       line_(line) {}
 

@@ -20,9 +20,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "formats/format_error.hpp"
 
 namespace stepaside::formats {
 
@@ -44,7 +45,7 @@ enum class PedestrianFileFormat {
 };
 
 /// Malformed input; what() is "file:line: problem" (line 0 when the file cannot be opened).
-class PedestrianFileError : public std::runtime_error {
+class PedestrianFileError : public FormatError {
  public:
   PedestrianFileError(const std::string& file, int line, const std::string& problem);
   const std::string& file() const { return file_; }
