@@ -76,9 +76,16 @@ int main(int argc, char** argv) {
                 "Skip the run without the robot (people's extra travel time is then not reported)");
   sim->add_flag("-q,--quiet", sim_args.quiet, "No progress bar");
 
+  CLI::App* defaults = app.add_subcommand(
+      "defaults", "Print every tunable scenario setting with its default value and unit, as YAML");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*sim) return run_sim(sim_args);
+    if (*defaults) {
+      fmt::print("{}", sim::scenario_defaults_yaml());
+      return 0;
+    }
   } catch (const formats::FormatError& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -25,7 +25,7 @@ std::unique_ptr<sim::Controller> make_controller(const std::string& name, const 
     if (path.empty())
       throw std::invalid_argument(fmt::format("{}: the waypoints controller needs robot.path or a goal task",
                                               scenario.file.string()));
-    return std::make_unique<sim::WaypointsController>(path, scenario.robot.loop_path);
+    return std::make_unique<sim::WaypointsController>(path, scenario.robot.loop_path, scenario.waypoints);
   }
   throw std::invalid_argument(fmt::format("unknown controller '{}' (available: {})", name,
                                           fmt::join(controller_names(), ", ")));

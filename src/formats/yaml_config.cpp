@@ -1,6 +1,7 @@
 #include "formats/yaml_config.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -193,5 +194,18 @@ Eigen::Vector3d YamlNode::as<Eigen::Vector3d>() const {
   if (!node_.IsSequence()) fail("expected a list of 3 numbers");
   return fixed_vector<3>(*this);
 }
+
+namespace detail {
+
+// Shortest text that reads back to the same double.
+std::string yaml_value(double v) { return fmt::format("{}", v); }
+std::string yaml_value(int v) { return fmt::format("{}", v); }
+std::string yaml_value(bool v) { return v ? "true" : "false"; }
+std::string yaml_value(const std::string& v) { return v.empty() ? "\"\"" : v; }
+std::string yaml_value(const Eigen::Vector2d& v) { return fmt::format("[{}, {}]", v.x(), v.y()); }
+std::string yaml_value(const Eigen::Vector3d& v) { return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z()); }
+std::string yaml_value(const std::vector<double>& v) { return fmt::format("[{}]", fmt::join(v, ", ")); }
+
+}  // namespace detail
 
 }  // namespace stepaside::formats

@@ -95,7 +95,34 @@ template <Visitable Config>
 void read_config(const YamlNode& node, Config& config,
                  std::vector<std::string_view> extra_keys = {});
 
+/// The config as YAML, one `key: value  # doc` line per field (nested structs indented), so the
+/// defaults and their documentation can be printed from the one place they are written.
+template <Visitable Config>
+std::string config_to_yaml(Config config, int indent = 0);
+
 namespace detail {
+std::string yaml_value(double v);
+std::string yaml_value(int v);
+std::string yaml_value(bool v);
+std::string yaml_value(const std::string& v);
+std::string yaml_value(const Eigen::Vector2d& v);
+std::string yaml_value(const Eigen::Vector3d& v);
+std::string yaml_value(const std::vector<double>& v);
+
+struct ConfigWriter {
+  int indent;
+  std::string out;
+  template <class T>
+  void operator()(std::string_view key, T& value, std::string_view doc) {
+    const std::string pad(static_cast<std::size_t>(indent), ' ');
+    if constexpr (Visitable<T>) {
+      out += pad + std::string(key) + ":  # " + std::string(doc) + "\n" + config_to_yaml(value, indent + 2);
+    } else {
+      out += pad + std::string(key) + ": " + yaml_value(value) + "  # " + std::string(doc) + "\n";
+    }
+  }
+};
+
 struct ConfigReader {
   const YamlNode& node;
   std::vector<std::string_view> keys;
@@ -110,6 +137,13 @@ struct ConfigReader {
   }
 };
 }  // namespace detail
+
+template <Visitable Config>
+std::string config_to_yaml(Config config, int indent) {
+  detail::ConfigWriter writer{indent, {}};
+  config.visit(writer);
+  return writer.out;
+}
 
 template <Visitable Config>
 void read_config(const YamlNode& node, Config& config, std::vector<std::string_view> extra_keys) {

@@ -10,6 +10,7 @@
 #include "core/occupancy_grid.hpp"
 #include "core/pose.hpp"
 #include "core/task.hpp"
+#include "sim/controller.hpp"
 #include "sim/crowd.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/mid360.hpp"
@@ -61,6 +62,7 @@ struct Scenario {
   ImuConfig imu;
   std::vector<HumanSpec> humans;
   SocialForceConfig social_force;
+  WaypointsConfig waypoints;  ///< settings of the `waypoints` controller
   SimSettings sim;
 };
 
@@ -68,5 +70,9 @@ struct Scenario {
 /// map or replay file, inconsistent values) throws formats::FormatError naming the file, the
 /// line and the key.
 Scenario load_scenario(const std::filesystem::path& path);
+
+/// Every tunable section of a scenario with its defaults and documentation, as YAML
+/// (`stepaside defaults` prints it; docs/scenarios.md quotes it).
+std::string scenario_defaults_yaml();
 
 }  // namespace stepaside::sim

@@ -173,7 +173,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const YamlNode root = YamlNode::load_file(path);
   if (!root.is_map()) root.fail("expected a scenario (a map with world, robot, ...)");
   root.expect_only({"name", "description", "duration", "seed", "controller", "world", "robot", "sensor",
-                    "imu", "humans", "social_force", "sim"});
+                    "imu", "humans", "social_force", "waypoints", "sim"});
   Scenario sc;
   sc.file = path;
   sc.name = path.stem().string();
@@ -195,6 +195,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
       imu->fail("rate and ranges must be positive");
   }
   if (auto sf = root.find("social_force")) formats::read_config(*sf, sc.social_force);
+  if (auto wp = root.find("waypoints")) formats::read_config(*wp, sc.waypoints);
   if (auto s = root.find("sim")) {
     formats::read_config(*s, sc.sim);
     const double ratio = sc.sim.crowd_step / sc.sim.physics_step;
@@ -217,6 +218,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
   }
   for (std::size_t i = 0; i < sc.humans.size(); ++i) sc.humans[i].id = static_cast<std::int32_t>(i + 1);
   return sc;
+}
+
+std::string scenario_defaults_yaml() {
+  using formats::config_to_yaml;
+  return "robot:\n  limits:\n" + config_to_yaml(BaseLimits{}, 4) + "  gait:\n" + config_to_yaml(GaitConfig{}, 4) +
+         "sensor:\n  model: mid360\n" + config_to_yaml(Mid360Config{}, 2) + "imu:\n" + config_to_yaml(ImuConfig{}, 2) +
+         "social_force:\n" + config_to_yaml(SocialForceConfig{}, 2) +
+         "waypoints:\n" + config_to_yaml(WaypointsConfig{}, 2) + "sim:\n" + config_to_yaml(SimSettings{}, 2);
 }
 
 }  // namespace stepaside::sim

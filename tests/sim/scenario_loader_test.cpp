@@ -42,6 +42,35 @@ TEST(ScenarioLoader, ReadsWhatTheFileSays) {
   EXPECT_EQ(sc.world.map.resolution, 0.05);
 }
 
+TEST(ScenarioLoader, DocsQuoteEveryDefault) {
+  std::ifstream in(fs::path(STEPASIDE_SOURCE_DIR) / "docs/scenarios.md");
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(docs.find("```yaml\n" + scenario_defaults_yaml() + "```"), std::string::npos)
+      << "docs/scenarios.md is out of date: paste the output of `stepaside defaults` into it";
+}
+
+TEST(ScenarioLoader, ReplaysRecordedPedestrians) {
+  const fs::path eth = fs::path(STEPASIDE_SHARED_DIR) / "data/pedestrians/eth/obsmat.txt";
+  if (!fs::exists(eth)) GTEST_SKIP() << "reference recordings not found at " << eth << " (../shared is absent)";
+  const fs::path dir = fs::temp_directory_path() / "stepaside_replay_scenario";
+  fs::create_directories(dir);
+  std::ofstream(dir / "r.yaml") << "duration: 20\nrobot: {start: [0, 0]}\nhumans:\n"
+                                << "  - {replay: " << eth.string()
+                                << ", frame_period: 0.0666666667, window: [100, 120], offset: [1, 2], time_offset: 3}\n";
+  const Scenario sc = load_scenario(dir / "r.yaml");
+  fs::remove_all(dir);
+  ASSERT_GT(sc.humans.size(), 3u);
+  for (std::size_t i = 0; i < sc.humans.size(); ++i) {
+    const HumanSpec& h = sc.humans[i];
+    EXPECT_EQ(h.id, static_cast<int>(i + 1));
+    EXPECT_EQ(h.model, HumanSpec::Model::kReplay);
+    ASSERT_GE(h.samples.size(), 2u);
+    // Window [100, 120] s of the recording maps to [3, 23] s of the scenario.
+    EXPECT_GE(h.samples.front().first, 3.0 - 1e-9);
+    EXPECT_LE(h.samples.back().first, 23.0 + 1e-9);
+  }
+}
+
 class BadScenario : public ::testing::Test {
  protected:
   void SetUp() override {
