@@ -7,6 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(STEPASIDE_BUILD_TESTS "Build the unit and integration tests" ON)
 option(STEPASIDE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(STEPASIDE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(STEPASIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -39,6 +40,10 @@ if(STEPASIDE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(STEPASIDE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(STEPASIDE_BUILD_BENCHMARKS)

@@ -112,6 +112,38 @@ void SensorLogWriter::write(const PersonSample& p) {
                          p.velocity.x(), p.velocity.y());
 }
 
+std::vector<PointFrame> parse_lidar_log(const std::string& data, const std::string& name) {
+  if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
+    throw FormatError(fmt::format("{}: not a stepaside LiDAR log (bad magic)", name));
+  std::vector<PointFrame> frames;
+  std::size_t pos = sizeof(kMagic);
+  while (pos < data.size()) {
+    const std::size_t index = frames.size();
+    if (data.size() - pos < 12) throw FormatError(fmt::format("{}: frame {}: truncated header", name, index));
+    PointFrame frame;
+    frame.stamp = get<double>(data.data() + pos);
+    const auto n = get<std::uint32_t>(data.data() + pos + 8);
+    pos += 12;
+    if (!std::isfinite(frame.stamp)) throw FormatError(fmt::format("{}: frame {}: stamp is not finite", name, index));
+    if (n > kMaxPointsPerFrame || (data.size() - pos) / kPointBytes < n)
+      throw FormatError(fmt::format("{}: frame {}: {} points announced, {} bytes left", name, index, n, data.size() - pos));
+    frame.points.resize(n);
+    for (LidarPoint& p : frame.points) {
+      const char* b = data.data() + pos;
+      p.x = get<float>(b);
+      p.y = get<float>(b + 4);
+      p.z = get<float>(b + 8);
+      p.intensity = get<float>(b + 12);
+      p.dt = get<float>(b + 16);
+      p.label = get<std::int32_t>(b + 20);
+      p.line = get<std::uint8_t>(b + 24);
+      pos += kPointBytes;
+    }
+    frames.push_back(std::move(frame));
+  }
+  return frames;
+}
+
 SensorLog read_sensor_log(const std::filesystem::path& dir) {
   SensorLog log;
   {
@@ -130,36 +162,7 @@ SensorLog read_sensor_log(const std::filesystem::path& dir) {
     if (!in) throw FormatError(fmt::format("{}: cannot open file", path.string()));
     std::stringstream ss;
     ss << in.rdbuf();
-    const std::string data = ss.str();
-    if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
-      throw FormatError(fmt::format("{}: not a stepaside LiDAR log (bad magic)", path.string()));
-    std::size_t pos = sizeof(kMagic);
-    while (pos < data.size()) {
-      const std::size_t index = log.frames.size();
-      if (data.size() - pos < 12)
-        throw FormatError(fmt::format("{}: frame {}: truncated header", path.string(), index));
-      PointFrame frame;
-      frame.stamp = get<double>(data.data() + pos);
-      const auto n = get<std::uint32_t>(data.data() + pos + 8);
-      pos += 12;
-      if (!std::isfinite(frame.stamp)) throw FormatError(fmt::format("{}: frame {}: stamp is not finite", path.string(), index));
-      if (n > kMaxPointsPerFrame || (data.size() - pos) / kPointBytes < n)
-        throw FormatError(fmt::format("{}: frame {}: {} points announced, {} bytes left", path.string(), index, n,
-                                      data.size() - pos));
-      frame.points.resize(n);
-      for (LidarPoint& p : frame.points) {
-        const char* b = data.data() + pos;
-        p.x = get<float>(b);
-        p.y = get<float>(b + 4);
-        p.z = get<float>(b + 8);
-        p.intensity = get<float>(b + 12);
-        p.dt = get<float>(b + 16);
-        p.label = get<std::int32_t>(b + 20);
-        p.line = get<std::uint8_t>(b + 24);
-        pos += kPointBytes;
-      }
-      log.frames.push_back(std::move(frame));
-    }
+    log.frames = parse_lidar_log(ss.str(), path.string());
   }
   read_csv(dir / "imu.csv", 7, [&](const std::vector<double>& v) {
     log.imu.push_back({v[0], {v[1], v[2], v[3]}, {v[4], v[5], v[6]}});

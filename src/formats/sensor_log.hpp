@@ -55,5 +55,7 @@ struct SensorLog {
 /// Reads a recording back; a malformed file throws FormatError naming the file and the line
 /// (or the frame, for lidar.bin).
 SensorLog read_sensor_log(const std::filesystem::path& dir);
+/// The frames of a lidar.bin held in memory; `name` is used in error messages.
+std::vector<PointFrame> parse_lidar_log(const std::string& bytes, const std::string& name);
 
 }  // namespace stepaside::formats

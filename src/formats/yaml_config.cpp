@@ -20,17 +20,12 @@ YamlNode YamlNode::load_file(const std::filesystem::path& path) {
   if (!in) throw FormatError(fmt::format("{}: cannot open file", path.string()));
   std::stringstream text;
   text << in.rdbuf();
-  auto file = std::make_shared<File>(File{path.string(), path.parent_path()});
-  try {
-    return YamlNode(YAML::Load(text.str()), file, "");
-  } catch (const YAML::Exception& e) {
-    throw FormatError(fmt::format("{}:{}:{}: {}", path.string(), e.mark.line + 1,
-                                  e.mark.column + 1, e.msg));
-  }
+  return load_string(text.str(), path.string(), path.parent_path());
 }
 
-YamlNode YamlNode::load_string(const std::string& text, const std::string& name) {
-  auto file = std::make_shared<File>(File{name, std::filesystem::current_path()});
+YamlNode YamlNode::load_string(const std::string& text, const std::string& name,
+                               const std::filesystem::path& directory) {
+  auto file = std::make_shared<File>(File{name, directory});
   try {
     return YamlNode(YAML::Load(text), file, "");
   } catch (const YAML::Exception& e) {

@@ -24,8 +24,10 @@ class YamlNode {
  public:
   /// Parses a file; a syntax error names its line.
   static YamlNode load_file(const std::filesystem::path& path);
-  /// Parses text (for tests and embedded configs); `name` stands in for the file name.
-  static YamlNode load_string(const std::string& text, const std::string& name);
+  /// Parses text; `name` stands in for the file name in messages, and relative paths in it
+  /// resolve against `directory` (default: the working directory).
+  static YamlNode load_string(const std::string& text, const std::string& name,
+                              const std::filesystem::path& directory = std::filesystem::current_path());
 
   bool is_map() const { return node_.IsMap(); }
   bool is_sequence() const { return node_.IsSequence(); }

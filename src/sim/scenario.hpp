@@ -70,6 +70,8 @@ struct Scenario {
 /// map or replay file, inconsistent values) throws formats::FormatError naming the file, the
 /// line and the key.
 Scenario load_scenario(const std::filesystem::path& path);
+/// The same from text, as if it were the file `as_file` (for relative paths and messages).
+Scenario parse_scenario(const std::string& text, const std::filesystem::path& as_file);
 
 /// Every tunable section of a scenario with its defaults and documentation, as YAML
 /// (`stepaside defaults` prints it; docs/scenarios.md quotes it).

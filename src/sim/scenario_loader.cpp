@@ -167,10 +167,7 @@ void read_replay(const YamlNode& node, std::vector<HumanSpec>& humans) {
   }
 }
 
-}  // namespace
-
-Scenario load_scenario(const std::filesystem::path& path) {
-  const YamlNode root = YamlNode::load_file(path);
+Scenario read_scenario(const YamlNode& root, const std::filesystem::path& path) {
   if (!root.is_map()) root.fail("expected a scenario (a map with world, robot, ...)");
   root.expect_only({"name", "description", "duration", "seed", "controller", "world", "robot", "sensor",
                     "imu", "humans", "social_force", "waypoints", "sim"});
@@ -218,6 +215,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
   }
   for (std::size_t i = 0; i < sc.humans.size(); ++i) sc.humans[i].id = static_cast<std::int32_t>(i + 1);
   return sc;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& path) { return read_scenario(YamlNode::load_file(path), path); }
+
+Scenario parse_scenario(const std::string& text, const std::filesystem::path& as_file) {
+  return read_scenario(YamlNode::load_string(text, as_file.string(), as_file.parent_path()), as_file);
 }
 
 std::string scenario_defaults_yaml() {
