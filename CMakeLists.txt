@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Ceres REQUIRED)
 
 # Warnings apply to our targets only (not to third-party headers, which come in as SYSTEM).
 add_library(stepaside_warnings INTERFACE)

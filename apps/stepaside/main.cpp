@@ -1,56 +1,11 @@
-// The stepaside command line: one binary, one subcommand per front end.
+// The stepaside command line: one binary, one subcommand per front end (see commands.hpp).
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <cstdlib>
 #include <exception>
-#include <filesystem>
-#include <optional>
 
-#include "eval/sim_run.hpp"
+#include "commands.hpp"
 #include "formats/format_error.hpp"
-#include "sim/scenario.hpp"
-
-namespace {
-
-using namespace stepaside;
-
-struct SimArgs {
-  std::filesystem::path scenario;
-  std::filesystem::path out = "out/sim";
-  std::optional<int> seed;
-  std::optional<double> duration;
-  std::optional<std::string> controller;
-  std::optional<std::filesystem::path> record;
-  bool no_counterfactual = false;
-  bool quiet = false;
-};
-
-int run_sim(const SimArgs& args) {
-  sim::Scenario sc = sim::load_scenario(args.scenario);
-  if (args.seed) sc.seed = static_cast<std::uint64_t>(*args.seed);
-  if (args.duration) sc.duration = *args.duration;
-  eval::RunOptions options;
-  options.controller = args.controller.value_or(sc.controller);
-  options.out_dir = args.out;
-  options.record_dir = args.record;
-  options.counterfactual = !args.no_counterfactual;
-  options.progress = !args.quiet;
-  const eval::RunResult r = eval::run_scenario(sc, options);
-  const auto& s = r.summary;
-  fmt::print("scenario {} (seed {}, controller {}, {:.1f} s simulated at {:.1f}x real time)\n", sc.name, sc.seed,
-             s["controller"].get<std::string>(), sc.duration, r.real_time_factor);
-  fmt::print("  collisions: {}   min. clearance to a person: {}\n", s["collisions"].get<int>(),
-             s["min_person_clearance_m"].is_null() ? std::string("none met")
-                                                   : fmt::format("{:.2f} m", s["min_person_clearance_m"].get<double>()));
-  if (args.record) fmt::print("  sensor recording: {}\n", args.record->string());
-  fmt::print("  summary: {}\n", r.summary_path.string());
-  fmt::print("report: {}\n", std::filesystem::absolute(r.report_path).string());
-  return 0;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -58,35 +13,13 @@ int main(int argc, char** argv) {
       "predicts where they go, steps out of their way, and resumes its task."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "stepaside 0.1.0");
-
-  SimArgs sim_args;
-  CLI::App* sim = app.add_subcommand("sim", "Run a scenario in the simulator; write summary.json and report.html");
-  sim->add_option("scenario", sim_args.scenario, "Scenario YAML (see docs/scenarios.md)")->required()->check(CLI::ExistingFile);
-  sim->add_option("--out", sim_args.out, "Output directory")->capture_default_str();
-  sim->add_option("--seed", sim_args.seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
-  sim->add_option("--duration", sim_args.duration, "Override the scenario's duration, s")->check(CLI::PositiveNumber);
-  sim->add_option("--controller", sim_args.controller,
-                  fmt::format("Who drives the robot: {} (default: the scenario's `controller`, else passive)",
-                              fmt::join(eval::controller_names(), ", ")))
-      ->check(CLI::IsMember(eval::controller_names()));
-  sim->add_option("--record", sim_args.record,
-                  "Also write the sensor stream (LiDAR with per-point time and labels, IMU, true poses) to this "
-                  "directory (docs/recording.md)");
-  sim->add_flag("--no-counterfactual", sim_args.no_counterfactual,
-                "Skip the run without the robot (people's extra travel time is then not reported)");
-  sim->add_flag("-q,--quiet", sim_args.quiet, "No progress bar");
-
-  CLI::App* defaults = app.add_subcommand(
-      "defaults", "Print every tunable scenario setting with its default value and unit, as YAML");
-
-  CLI11_PARSE(app, argc, argv);
+  stepaside::cli::add_sim_command(app);
+  stepaside::cli::add_defaults_command(app);
   try {
-    if (*sim) return run_sim(sim_args);
-    if (*defaults) {
-      fmt::print("{}", sim::scenario_defaults_yaml());
-      return 0;
-    }
-  } catch (const formats::FormatError& e) {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const stepaside::formats::FormatError& e) {
     spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {

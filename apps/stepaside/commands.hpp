@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand of the CLI lives in its own file and registers itself on the app here. A
+// command's callback throws CLI::RuntimeError(code) to exit with a status; file problems are
+// formats::FormatError, which main() reports.
+
+#include <CLI/CLI.hpp>
+
+namespace stepaside::cli {
+
+void add_sim_command(CLI::App& app);       // stepaside sim
+void add_defaults_command(CLI::App& app);  // stepaside defaults
+
+}  // namespace stepaside::cli
