@@ -24,7 +24,7 @@ struct Mid360Config {
   double range_min = 0.1;               ///< m; closer returns are dropped (blind zone)
   double range_max = 40.0;              ///< m; farther surfaces give no return
   double range_noise_sigma = 0.02;      ///< m, Gaussian on the range
-  double angular_noise_sigma_deg = 0.15;  ///< Gaussian on each beam angle
+  double angular_noise_sigma_deg = 0.15;  ///< isotropic Gaussian pointing error, per axis
   double dropout_probability = 0.0;     ///< chance that a return is lost, independent per point
   /// Sensor pose on the robot base (x forward, y left, z up; roll, pitch, yaw in rad).
   Eigen::Vector3d mount_xyz = Eigen::Vector3d(0.2, 0.0, 0.15);
@@ -62,18 +62,21 @@ class Mid360 {
   const Mid360Config& config() const { return config_; }
   Pose3 T_base_lidar() const;
 
-  /// Beam direction (unit, LiDAR frame) and line of the global point index k (time k / rate).
+  /// Beam direction (unit, LiDAR frame, noise-free) and line of the global point index k,
+  /// emitted at time k / points_per_second.
   Eigen::Vector3d beam_direction(std::uint64_t k, std::uint8_t* line = nullptr) const;
 
-  /// Emits every point whose emission time lies in [scene.t0, scene.t1) into `frame`
-  /// (points get dt relative to frame.stamp), casting each from the sensor pose linearly
-  /// interpolated between T_world_lidar_t0 and T_world_lidar_t1 at its own time.
+  /// Appends to `frame` every point whose emission time lies in [scene.t0, scene.t1) (points
+  /// get dt relative to frame.stamp, which the caller sets), casting each from the sensor pose
+  /// interpolated between T_world_lidar_t0 and T_world_lidar_t1 at its own time. Successive
+  /// calls continue the pattern: no point is emitted twice, and points of skipped time are lost.
   void scan(const LidarScene& scene, const Pose3& T_world_lidar_t0,
             const Pose3& T_world_lidar_t1, PointFrame& frame);
 
  private:
   Mid360Config config_;
   Rng rng_;
+  std::uint64_t next_index_ = 0;  ///< global index of the next point to emit
 };
 
 }  // namespace stepaside::sim

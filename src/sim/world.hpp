@@ -3,9 +3,13 @@
 // cells are extruded from the floor to `wall_height`, plus boxes and vertical cylinders, plus the
 // floor plane z = 0. Ray casting is exact (each surface is intersected analytically) and uses a
 // 2D grid traversal (Amanatides & Woo) over the map, so a ray's cost grows with the cells it
-// crosses, not with the size of the map.
+// crosses, not with the size of the map; across open space it jumps over squares of cells
+// known to be free (each cell stores its chessboard distance to the nearest wall). Every solid
+// is seen from outside; a ray that starts inside one (a sensor buried in a wall) hits it at
+// range 0, so the LiDAR's blind zone drops it.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -58,13 +62,17 @@ class StaticWorld {
               std::vector<Cylinder> cylinders);
 
   /// Nearest hit along origin + s * dir for s in (0, max_range]; dir must be a unit vector.
+  /// (Range 0 if the origin is inside a solid.)
   std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                              double max_range) const;
 
-  /// True if a disc (in the ground plane) overlaps a wall, a box or a cylinder.
+  /// True if a disc (in the ground plane) overlaps or touches a wall cell, a box or a cylinder
+  /// (boxes count at any height: the footprint of everything static is an obstacle).
   bool disc_collides(const Eigen::Vector2d& center, double radius) const;
 
-  /// Map plus boxes and cylinders rasterised into one grid (for distance queries and planning).
+  /// Map plus boxes and cylinders rasterised into one grid (for distance queries and planning):
+  /// the map's geometry, or, for an empty map, a 0.05 m grid covering the boxes and cylinders
+  /// with a 2 m margin. A cell is occupied if it overlaps a shape.
   const OccupancyGrid& footprint() const { return footprint_; }
   /// Distance from any ground-plane point to the nearest static obstacle, m.
   const DistanceField& distance_field() const { return distance_; }
@@ -75,13 +83,21 @@ class StaticWorld {
   const std::vector<Cylinder>& cylinders() const { return cylinders_; }
 
  private:
+  /// Nearest wall (extruded occupied cell) hit for s in [s_min, s_max].
   std::optional<RayHit> cast_walls(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                                    double s_min, double s_max) const;
+  bool disc_touches_walls(const Eigen::Vector2d& center, double radius) const;
+  void rasterise_footprint();
+  void compute_clearance();
 
   OccupancyGrid map_;
   double wall_height_ = 2.0;
   std::vector<Box> boxes_;
   std::vector<Cylinder> cylinders_;
+  std::vector<Eigen::Vector2d> box_axes_;  ///< (cos yaw, sin yaw) of each box
+  /// Per map cell: chessboard distance in cells to the nearest wall cell (0 on walls, capped
+  /// at 255), so every cell less than that away in both directions is free.
+  std::vector<std::uint8_t> clearance_;
   OccupancyGrid footprint_;
   DistanceField distance_;
 };
