@@ -1,0 +1,86 @@
+#pragma once
+// Voxel storage: cubic blocks of voxels, allocated where rays pass, held in a robot-centred
+// rolling (toroidal) grid of block slots. A block's slot is its index modulo the grid size, so
+// finding a block is index arithmetic and one comparison (no hashing on the ray-casting hot
+// path), and two blocks can only share a slot if they are a whole grid apart. The grid is sized
+// so that every block within the keep radius of the robot has a slot of its own; blocks beyond
+// that radius are dropped, which bounds memory around the robot.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "perception/voxel.hpp"
+
+namespace stepaside::perception {
+
+struct Block {
+  BlockIndex index = BlockIndex::Zero();
+  std::int32_t touched_frame = kNeverFrame;  ///< last frame in which a voxel of it changed
+  std::vector<Voxel> voxels;                 ///< voxels_per_side^3, x-major
+};
+
+class BlockGrid {
+ public:
+  /// `voxels_per_side` must be a power of two; the grid holds enough slots per axis to give
+  /// every block within `keep_radius_blocks` (in block edge lengths) of any centre its own slot.
+  BlockGrid(int voxels_per_side, double keep_radius_blocks);
+
+  int voxels_per_side() const { return 1 << shift_; }
+  int slots_per_axis() const { return slots_per_axis_; }
+  std::size_t block_count() const { return count_; }
+
+  BlockIndex block_of(const VoxelIndex& v) const {
+    return {v.x() >> shift_, v.y() >> shift_, v.z() >> shift_};
+  }
+  /// Position of voxel `v` within its block's voxel array.
+  int local_index(const VoxelIndex& v) const {
+    const int m = (1 << shift_) - 1;
+    return (((v.x() & m) << shift_ | (v.y() & m)) << shift_) | (v.z() & m);
+  }
+  /// The voxel index of entry `local` of block `b`.
+  VoxelIndex voxel_of(const BlockIndex& b, int local) const {
+    const int m = (1 << shift_) - 1;
+    return {(b.x() << shift_) | (local >> (2 * shift_)), (b.y() << shift_) | ((local >> shift_) & m),
+            (b.z() << shift_) | (local & m)};
+  }
+
+  Block* find(const BlockIndex& b) const {
+    Block* block = slots_[slot(b)].get();
+    return block != nullptr && block->index == b ? block : nullptr;
+  }
+  Voxel* find_voxel(const VoxelIndex& v) const {
+    Block* block = find(block_of(v));
+    return block != nullptr ? &block->voxels[local_index(v)] : nullptr;
+  }
+  /// The block, allocated (all voxels unobserved) if absent; a block a whole grid away that
+  /// held the slot is dropped.
+  Block& get_or_allocate(const BlockIndex& b);
+
+  /// Drops every block whose centre is farther than `radius` from `centre` (both in metres).
+  void drop_beyond(const Eigen::Vector3f& centre, float radius, float block_size);
+
+  template <class F>
+  void for_each_block(F&& f) const {
+    for (const auto& s : slots_)
+      if (s) f(*s);
+  }
+
+ private:
+  std::size_t wrap(int i) const {
+    const int r = i % slots_per_axis_;
+    return static_cast<std::size_t>(r < 0 ? r + slots_per_axis_ : r);
+  }
+  std::size_t slot(const BlockIndex& b) const {
+    const std::size_t n = static_cast<std::size_t>(slots_per_axis_);
+    return (wrap(b.x()) * n + wrap(b.y())) * n + wrap(b.z());
+  }
+
+  int shift_ = 3;            ///< log2(voxels_per_side)
+  int slots_per_axis_ = 34;  ///< the toroidal grid is this many blocks wide on every axis
+  std::vector<std::unique_ptr<Block>> slots_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace stepaside::perception

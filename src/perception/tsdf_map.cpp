@@ -1,0 +1,144 @@
+#include "perception/tsdf_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace stepaside::perception {
+
+namespace {
+
+const TsdfConfig& checked(const TsdfConfig& c) {
+  if (!(c.voxel_size >= 0.05 && c.voxel_size <= 1.0))
+    throw std::invalid_argument("tsdf.voxel_size must be in [0.05, 1] m");
+  if (!(c.truncation >= c.voxel_size)) throw std::invalid_argument("tsdf.truncation must be >= voxel_size");
+  if (!(c.min_range >= 0.0 && c.max_range > c.min_range))
+    throw std::invalid_argument("tsdf: need 0 <= min_range < max_range");
+  if (!(c.max_weight >= 1.0)) throw std::invalid_argument("tsdf.max_weight must be >= 1");
+  if (c.max_ray_collisions < 1) throw std::invalid_argument("tsdf.max_ray_collisions must be >= 1");
+  // A ray's voxels (up to max_range + truncation away) must never be dropped or aliased.
+  if (!(c.keep_radius > c.max_range + c.truncation + 2.0 * c.voxel_size * c.voxels_per_side))
+    throw std::invalid_argument("tsdf.keep_radius must exceed max_range + truncation + 2 blocks");
+  return c;
+}
+
+}  // namespace
+
+TsdfMap::TsdfMap(const TsdfConfig& config)
+    : config_(checked(config)),
+      voxel_size_(static_cast<float>(config.voxel_size)),
+      inv_voxel_size_(1.f / voxel_size_),
+      truncation_(static_cast<float>(config.truncation)),
+      max_weight_(static_cast<float>(config.max_weight)),
+      blocks_(config.voxels_per_side, config.keep_radius / (config.voxel_size * config.voxels_per_side)) {}
+
+void TsdfMap::integrate(const PosedCloud& cloud, std::int32_t frame) {
+  touched_.clear();
+  if (cloud.size() == 0) return;
+  const float block_size = voxel_size_ * static_cast<float>(blocks_.voxels_per_side());
+  blocks_.drop_beyond(cloud.origins.back(), static_cast<float>(config_.keep_radius), block_size);
+
+  const float min_range = static_cast<float>(config_.min_range);
+  const float max_range = static_cast<float>(config_.max_range);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f d = cloud.points[i] - cloud.origins[i];
+    const float range = d.norm();
+    if (!std::isfinite(range) || range < min_range) continue;
+    // Beyond max_range the return is not trusted as a surface, but the space in front of it
+    // is still seen to be free (Dynablox's allow_clear).
+    if (range > max_range)
+      cast_ray(cloud.origins[i], d / range, max_range, false, frame);
+    else
+      cast_ray(cloud.origins[i], d / range, range, true, frame);
+  }
+}
+
+Block& TsdfMap::block_for(const BlockIndex& b, std::int32_t frame) {
+  Block& block = blocks_.get_or_allocate(b);
+  if (block.touched_frame != frame) {
+    block.touched_frame = frame;
+    touched_.push_back(&block);
+  }
+  return block;
+}
+
+// Walks the ray backwards, from tau behind the surface to the sensor, one voxel at a time
+// (Amanatides & Woo integer stepping). Starting at the surface end keeps the truncation band
+// of every point exact, and lets a ray stop once it runs into space another ray of the same
+// frame already carved: near the sensor all rays converge, and carving those voxels once per
+// frame instead of once per ray is where most of the time would otherwise go.
+void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float range,
+                       bool surface, std::int32_t frame) {
+  const float tau = truncation_;
+  const float length = surface ? range + tau : range;  // m from the origin to the walk's start
+  const Eigen::Vector3f start = (origin + length * dir) * inv_voxel_size_;  // voxel units
+  const float length_vox = length * inv_voxel_size_;
+
+  int idx[3], step[3];
+  float t_max[3], t_delta[3];  // voxel units along the walk (direction -dir)
+  for (int a = 0; a < 3; ++a) {
+    idx[a] = static_cast<int>(std::floor(start[a]));
+    const float w = -dir[a];
+    if (w > 0.f) {
+      step[a] = 1;
+      t_delta[a] = 1.f / w;
+      t_max[a] = (static_cast<float>(idx[a] + 1) - start[a]) / w;
+    } else if (w < 0.f) {
+      step[a] = -1;
+      t_delta[a] = -1.f / w;
+      t_max[a] = (static_cast<float>(idx[a]) - start[a]) / w;
+    } else {
+      step[a] = 0;
+      t_delta[a] = t_max[a] = std::numeric_limits<float>::infinity();
+    }
+  }
+
+  const int shift = 31 - __builtin_clz(static_cast<unsigned>(blocks_.voxels_per_side()));
+  BlockIndex cached_index(std::numeric_limits<int>::min(), 0, 0);
+  Block* block = nullptr;
+  int collisions = 0;
+  const float half = 0.5f * voxel_size_;
+  while (true) {
+    const BlockIndex b(idx[0] >> shift, idx[1] >> shift, idx[2] >> shift);
+    if (b != cached_index) {
+      block = &block_for(b, frame);
+      cached_index = b;
+    }
+    Voxel& v = block->voxels[blocks_.local_index(VoxelIndex(idx[0], idx[1], idx[2]))];
+
+    // Projective signed distance: from the voxel centre's foot on the ray to the surface point.
+    float sdf = tau;
+    if (surface) {
+      const float along = (static_cast<float>(idx[0]) * voxel_size_ + half - origin.x()) * dir.x() +
+                          (static_cast<float>(idx[1]) * voxel_size_ + half - origin.y()) * dir.y() +
+                          (static_cast<float>(idx[2]) * voxel_size_ + half - origin.z()) * dir.z();
+      sdf = range - along;
+    }
+    if (sdf >= tau) {
+      if (v.last_update == frame) {
+        if (++collisions >= config_.max_ray_collisions) return;
+      } else {
+        collisions = 0;
+        update(v, tau, frame);
+      }
+    } else if (sdf >= -tau) {
+      update(v, sdf, frame);  // within the band: equation 1 leaves the distance as it is
+    }  // else: more than tau behind the surface, unknown
+
+    const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[a] > length_vox) return;  // the next voxel lies beyond the sensor
+    idx[a] += step[a];
+    t_max[a] += t_delta[a];
+  }
+}
+
+// Equation 2 with unit observation weight (Dynablox's use_const_weight), the weight capped so
+// that a long-static voxel can still follow a change.
+void TsdfMap::update(Voxel& v, float sdf, std::int32_t frame) const {
+  v.tsdf = (v.tsdf * v.weight + sdf) / (v.weight + 1.f);
+  v.weight = std::min(v.weight + 1.f, max_weight_);
+  v.last_update = frame;
+}
+
+}  // namespace stepaside::perception

@@ -1,0 +1,45 @@
+#pragma once
+// The voxel and its integer address. A voxel index is floor(world / voxel_size) per axis; voxels
+// are stored in cubic blocks of 2^k voxels a side, so the block of a voxel is an arithmetic
+// right shift of its index (floor division, also for negative indices) and its place in the
+// block the low bits.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace stepaside::perception {
+
+using VoxelIndex = Eigen::Vector3i;
+using BlockIndex = Eigen::Vector3i;
+
+/// A frame number that no real frame has: "never" in the per-voxel frame fields.
+inline constexpr std::int32_t kNeverFrame = std::numeric_limits<std::int32_t>::min() / 2;
+
+/// One voxel of the map: the TSDF (equations 1-2).
+struct Voxel {
+  float tsdf = 0.f;    ///< truncated signed distance, m, in [-truncation, truncation]
+  float weight = 0.f;  ///< accumulated observation weight; 0 = never observed
+  std::int32_t last_update = kNeverFrame;  ///< last frame whose integration changed this voxel
+};
+
+inline VoxelIndex voxel_index_of(const Eigen::Vector3f& p, float inv_voxel_size) {
+  return {static_cast<int>(std::floor(p.x() * inv_voxel_size)),
+          static_cast<int>(std::floor(p.y() * inv_voxel_size)),
+          static_cast<int>(std::floor(p.z() * inv_voxel_size))};
+}
+
+inline Eigen::Vector3f voxel_center(const VoxelIndex& v, float voxel_size) {
+  return (v.cast<float>() + Eigen::Vector3f::Constant(0.5f)) * voxel_size;
+}
+
+/// Packs a voxel index (each coordinate within +-2^20) into one 64-bit key.
+inline std::uint64_t pack_key(const VoxelIndex& v) {
+  constexpr std::uint64_t kMask = (1ULL << 21) - 1;
+  return ((static_cast<std::uint64_t>(v.x()) & kMask) << 42) |
+         ((static_cast<std::uint64_t>(v.y()) & kMask) << 21) |
+         (static_cast<std::uint64_t>(v.z()) & kMask);
+}
+
+}  // namespace stepaside::perception
