@@ -17,11 +17,15 @@ using BlockIndex = Eigen::Vector3i;
 /// A frame number that no real frame has: "never" in the per-voxel frame fields.
 inline constexpr std::int32_t kNeverFrame = std::numeric_limits<std::int32_t>::min() / 2;
 
-/// One voxel of the map: the TSDF (equations 1-2).
+/// One voxel of the map: the TSDF (equations 1-2) and the free-space history of EverFreeMap.
 struct Voxel {
   float tsdf = 0.f;    ///< truncated signed distance, m, in [-truncation, truncation]
   float weight = 0.f;  ///< accumulated observation weight; 0 = never observed
-  std::int32_t last_update = kNeverFrame;  ///< last frame whose integration changed this voxel
+  std::int32_t last_update = kNeverFrame;    ///< last frame whose integration changed this voxel
+  std::int32_t last_occupied = kNeverFrame;  ///< last frame it was occupied (or first observed)
+  std::int32_t last_hit = kNeverFrame;       ///< last frame a point fell in it
+  std::uint16_t occ_counter = 0;             ///< consecutive occupied frames (temporal buffer)
+  bool ever_free = false;                    ///< free long enough that a point here means motion
 };
 
 inline VoxelIndex voxel_index_of(const Eigen::Vector3f& p, float inv_voxel_size) {

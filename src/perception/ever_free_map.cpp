@@ -1,0 +1,130 @@
+#include "perception/ever_free_map.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "perception/neighborhood.hpp"
+
+namespace stepaside::perception {
+
+namespace {
+
+const EverFreeConfig& checked(const EverFreeConfig& c) {
+  if (c.counter_to_reset < 1 || c.counter_to_reset > 65535)
+    throw std::invalid_argument("ever_free.counter_to_reset must be in [1, 65535]");
+  if (c.temporal_buffer < 0) throw std::invalid_argument("ever_free.temporal_buffer must be >= 0");
+  if (c.burn_in_period < 1) throw std::invalid_argument("ever_free.burn_in_period must be >= 1");
+  return c;
+}
+
+// The 27 blocks around (and including) `b`, nullptr where none is allocated, so that a voxel's
+// neighbours are reached by index arithmetic even across block faces.
+struct BlockNeighborhood {
+  std::array<Block*, 27> blocks{};
+  int side = 0, shift = 0;
+
+  BlockNeighborhood(const BlockGrid& grid, const Block& b)
+      : side(grid.voxels_per_side()), shift(31 - __builtin_clz(static_cast<unsigned>(side))) {
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          blocks[(x + 1) * 9 + (y + 1) * 3 + (z + 1)] = grid.find(b.index + BlockIndex(x, y, z));
+  }
+  /// The voxel at local coordinates (x, y, z), each in [-1, side].
+  Voxel* at(int x, int y, int z) const {
+    auto outer = [this](int c) { return c < 0 ? 0 : c >= side ? 2 : 1; };
+    Block* b = blocks[outer(x) * 9 + outer(y) * 3 + outer(z)];
+    if (b == nullptr) return nullptr;
+    const int m = side - 1;
+    return &b->voxels[(((x & m) << shift | (y & m)) << shift) | (z & m)];
+  }
+};
+
+}  // namespace
+
+EverFreeMap::EverFreeMap(TsdfMap& map, const EverFreeConfig& config)
+    : map_(map), config_(checked(config)), neighbors_(neighbor_offsets(config.neighbor_connectivity)) {}
+
+VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
+  VoxelHits hits;
+  hits.point_voxel.assign(cloud.size(), -1);
+  hit_index_.reset(cloud.size() / 2);
+  const float min_range = static_cast<float>(map_.config().min_range);
+  const float max_range = static_cast<float>(map_.config().max_range);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float range = (cloud.points[i] - cloud.origins[i]).norm();
+    if (!(range >= min_range && range <= max_range)) continue;
+    const VoxelIndex vi = map_.index_of(cloud.points[i]);
+    Voxel* v = map_.voxel(vi);
+    if (v == nullptr) continue;  // space never reached by a ray cannot be known free
+    const auto [index, inserted] =
+        hit_index_.try_emplace(pack_key(vi), static_cast<std::int32_t>(hits.voxels.size()));
+    if (inserted) {
+      hits.voxels.push_back(vi);
+      hits.ever_free.push_back(v->ever_free ? 1 : 0);
+      v->last_hit = frame;
+    }
+    hits.point_voxel[i] = index;
+  }
+  return hits;
+}
+
+void EverFreeMap::update(const std::vector<Block*>& blocks, std::int32_t frame) {
+  to_unfree_.clear();
+  for (Block* b : blocks) count_occupancy(*b, frame);
+  for (const VoxelIndex& v : to_unfree_) unfree_with_neighbors(v);
+  for (Block* b : blocks) make_ever_free(*b, frame);
+}
+
+void EverFreeMap::count_occupancy(Block& block, std::int32_t frame) {
+  const float threshold = static_cast<float>(config_.occupancy_threshold);
+  const int n = static_cast<int>(block.voxels.size());
+  for (int i = 0; i < n; ++i) {
+    Voxel& v = block.voxels[i];
+    if (v.weight <= 0.f) continue;
+    // Burn-in counts from a voxel's first observation: space seen for the first time is not yet
+    // known to be free (Dynablox starts every voxel as if free since frame 0, which would let
+    // newly seen space skip the burn-in).
+    if (v.last_occupied == kNeverFrame) v.last_occupied = frame;
+    if (!(v.tsdf < threshold || v.last_hit == frame)) continue;
+    v.occ_counter = v.last_occupied >= frame - config_.temporal_buffer
+                        ? static_cast<std::uint16_t>(std::min<int>(v.occ_counter + 1, config_.counter_to_reset))
+                        : std::uint16_t{1};
+    v.last_occupied = frame;
+    if (v.ever_free && v.occ_counter >= config_.counter_to_reset)
+      to_unfree_.push_back(map_.blocks().voxel_of(block.index, i));
+  }
+}
+
+void EverFreeMap::unfree_with_neighbors(const VoxelIndex& v) {
+  if (Voxel* voxel = map_.voxel(v)) voxel->ever_free = false;
+  for (const VoxelIndex& d : neighbors_)
+    if (Voxel* n = map_.voxel(v + d)) n->ever_free = false;
+}
+
+void EverFreeMap::make_ever_free(Block& block, std::int32_t frame) {
+  const BlockNeighborhood around(map_.blocks(), block);
+  const int side = around.side;
+  const std::int32_t free_since = frame - config_.burn_in_period;
+  auto long_free = [free_since](const Voxel* v) {
+    return v != nullptr && v->weight > 0.f && v->last_occupied <= free_since;
+  };
+  int i = 0;
+  for (int x = 0; x < side; ++x)
+    for (int y = 0; y < side; ++y)
+      for (int z = 0; z < side; ++z, ++i) {
+        Voxel& v = block.voxels[i];
+        if (v.ever_free || !long_free(&v)) continue;
+        bool all = true;
+        for (const VoxelIndex& d : neighbors_)
+          if (!long_free(around.at(x + d.x(), y + d.y(), z + d.z()))) {
+            all = false;  // an unknown or recently occupied neighbour vetoes
+            break;
+          }
+        v.ever_free = all;
+      }
+}
+
+}  // namespace stepaside::perception
