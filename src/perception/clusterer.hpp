@@ -1,0 +1,68 @@
+#pragma once
+// Clustering of the dynamic points (the paper's equation 3 at voxel level, with delta one voxel):
+// region growing over the voxels hit this frame, expanding through ever-free ones and taking in
+// one rim of occupied, not ever-free voxels (a person's feet, the part of them in voxels next
+// to a surface). Clusters closer than a separation are merged; clusters that are not
+// person-sized (points, extent) are dropped.
+
+#include <cstdint>
+#include <vector>
+
+#include "perception/bounding_box.hpp"
+#include "perception/ever_free_map.hpp"
+#include "perception/posed_cloud.hpp"
+#include "perception/voxel_key_map.hpp"
+
+namespace stepaside::perception {
+
+/// Size filters default to Dynablox's C++ header values (25-2500 points, 0.25-2.5 m), which
+/// keep person-sized objects; its YAML disables the extent filter. Growth and separation follow
+/// both (6-connectivity, 0.2 m, a single rim).
+struct ClusterConfig {
+  int connectivity = 6;                 ///< voxel neighbourhood of region growing: 6, 18, 26
+  double min_cluster_separation = 0.2;  ///< m, clusters with voxel centres this close merge
+  int min_cluster_size = 25;            ///< points
+  int max_cluster_size = 2500;          ///< points
+  double min_extent = 0.25;             ///< m, box diagonal
+  double max_extent = 2.5;              ///< m, box diagonal
+
+  template <class V>
+  void visit(V& v) {
+    v("connectivity", connectivity, "voxel neighbourhood of region growing: 6, 18 or 26");
+    v("min_cluster_separation", min_cluster_separation,
+      "clusters with any two voxel centres at most this far apart are merged, m");
+    v("min_cluster_size", min_cluster_size, "fewest points of a kept cluster");
+    v("max_cluster_size", max_cluster_size, "most points of a kept cluster");
+    v("min_extent", min_extent, "smallest bounding-box diagonal of a kept cluster, m");
+    v("max_extent", max_extent, "largest bounding-box diagonal of a kept cluster, m");
+  }
+};
+
+struct Cluster {
+  std::vector<VoxelIndex> voxels;    ///< the ever-free core and its rim
+  std::vector<std::int32_t> points;  ///< indices into the cloud, ascending
+  BoundingBox box;                   ///< of the points, world frame
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< mean of the points (equation 4's p-bar)
+};
+
+class Clusterer {
+ public:
+  explicit Clusterer(const ClusterConfig& config = {});
+  const ClusterConfig& config() const { return config_; }
+
+  /// Every cluster of the frame, merged, before the size filters.
+  std::vector<Cluster> cluster(const VoxelHits& hits, const PosedCloud& cloud, float voxel_size);
+  /// Whether a cluster passes the size filters.
+  bool keep(const Cluster& c) const;
+
+ private:
+  std::vector<std::vector<std::int32_t>> grow(const VoxelHits& hits);
+  std::vector<std::vector<std::int32_t>> merge(std::vector<std::vector<std::int32_t>> groups,
+                                               const VoxelHits& hits, float voxel_size) const;
+
+  ClusterConfig config_;
+  std::vector<VoxelIndex> neighbors_;
+  VoxelKeyMap index_;
+};
+
+}  // namespace stepaside::perception

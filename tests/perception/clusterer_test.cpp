@@ -1,0 +1,217 @@
+#include "perception/clusterer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "core/random.hpp"
+
+namespace stepaside::perception {
+namespace {
+
+constexpr float kVoxel = 0.2f;
+
+// A frame's hits built by hand: voxels with their ever-free flag and the points in them.
+struct Frame {
+  VoxelHits hits;
+  PosedCloud cloud;
+
+  void add(const VoxelIndex& v, bool ever_free, int points = 1, Rng* rng = nullptr) {
+    hits.voxels.push_back(v);
+    hits.ever_free.push_back(ever_free ? 1 : 0);
+    for (int i = 0; i < points; ++i) {
+      Eigen::Vector3f offset = Eigen::Vector3f::Constant(0.5f);
+      if (rng) offset = Eigen::Vector3f(static_cast<float>(rng->uniform()), static_cast<float>(rng->uniform()),
+                                        static_cast<float>(rng->uniform()));
+      cloud.points.push_back((v.cast<float>() + offset) * kVoxel);
+      cloud.origins.push_back(Eigen::Vector3f::Zero());
+      hits.point_voxel.push_back(static_cast<std::int32_t>(hits.voxels.size() - 1));
+    }
+  }
+};
+
+ClusterConfig unfiltered() {
+  ClusterConfig cfg;
+  cfg.min_cluster_size = 0;
+  cfg.min_extent = 0.0;
+  cfg.max_extent = 1e9;
+  cfg.max_cluster_size = 1 << 30;
+  return cfg;
+}
+
+using VoxelSet = std::set<std::tuple<int, int, int>>;
+
+VoxelSet as_set(const std::vector<VoxelIndex>& vs) {
+  VoxelSet s;
+  for (const auto& v : vs) s.insert({v.x(), v.y(), v.z()});
+  return s;
+}
+
+// Brute-force reference, straight from the definition: the cluster voxels are the ever-free hit
+// voxels plus every other hit voxel face-adjacent to one of them (the rim); clusters are the
+// groups of cluster voxels linked by chains of voxel centres at most `separation` apart
+// (equation 3 at voxel level; for a separation of at least one voxel the growth's adjacency is
+// included).
+std::set<VoxelSet> reference_clusters(const VoxelHits& hits, float separation) {
+  const int n = static_cast<int>(hits.voxels.size());
+  auto l1 = [&](int a, int b) { return (hits.voxels[a] - hits.voxels[b]).cwiseAbs().sum(); };
+  std::vector<int> members;
+  for (int i = 0; i < n; ++i) {
+    bool in = hits.ever_free[i];
+    for (int j = 0; j < n && !in; ++j) in = hits.ever_free[j] && l1(i, j) == 1;
+    if (in) members.push_back(i);
+  }
+  std::vector<int> parent(members.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i];
+    return i;
+  };
+  const float s = separation / kVoxel + 1e-4f;
+  for (std::size_t a = 0; a < members.size(); ++a)
+    for (std::size_t b = a + 1; b < members.size(); ++b)
+      if ((hits.voxels[members[a]] - hits.voxels[members[b]]).cast<float>().squaredNorm() <= s * s)
+        parent[root(static_cast<int>(b))] = root(static_cast<int>(a));
+  std::map<int, VoxelSet> groups;
+  for (std::size_t a = 0; a < members.size(); ++a) {
+    const VoxelIndex& v = hits.voxels[members[a]];
+    groups[root(static_cast<int>(a))].insert({v.x(), v.y(), v.z()});
+  }
+  std::set<VoxelSet> out;
+  for (auto& [r, g] : groups) out.insert(g);
+  return out;
+}
+
+TEST(Clusterer, MatchesBruteForceReferenceOnRandomFrames) {
+  Rng rng(3);
+  for (const double separation : {0.2, 0.3}) {
+    ClusterConfig cfg = unfiltered();
+    cfg.min_cluster_separation = separation;
+    Clusterer clusterer(cfg);
+    for (int trial = 0; trial < 30; ++trial) {
+      Frame f;
+      const double density = rng.uniform(0.05, 0.4);
+      for (int x = 0; x < 12; ++x)
+        for (int y = -6; y < 6; ++y)
+          for (int z = 0; z < 8; ++z)
+            if (rng.uniform() < density)
+              f.add({x, y, z}, rng.uniform() < 0.5, 1 + static_cast<int>(rng.uniform() * 3), &rng);
+      const auto clusters = clusterer.cluster(f.hits, f.cloud, kVoxel);
+      std::set<VoxelSet> got;
+      for (const Cluster& c : clusters) {
+        const VoxelSet vs = as_set(c.voxels);
+        EXPECT_EQ(vs.size(), c.voxels.size()) << "a voxel in a cluster twice";
+        got.insert(vs);
+        // The cluster's points are exactly those in its voxels; box and centroid are theirs.
+        std::vector<std::int32_t> expected_points;
+        for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+          const VoxelIndex& v = f.hits.voxels[f.hits.point_voxel[i]];
+          if (vs.count({v.x(), v.y(), v.z()})) expected_points.push_back(static_cast<std::int32_t>(i));
+        }
+        EXPECT_EQ(c.points, expected_points);
+        BoundingBox box;
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        for (std::int32_t i : expected_points) {
+          box.extend(f.cloud.points[i]);
+          sum += f.cloud.points[i];
+        }
+        EXPECT_EQ(c.box.min, box.min);
+        EXPECT_EQ(c.box.max, box.max);
+        EXPECT_LT((c.centroid - sum / static_cast<float>(expected_points.size())).norm(), 1e-4f);
+      }
+      EXPECT_EQ(got.size(), clusters.size());
+      EXPECT_EQ(got, reference_clusters(f.hits, static_cast<float>(separation)))
+          << "separation " << separation << " trial " << trial;
+    }
+  }
+}
+
+// Dynablox tested `min.z - margin > other.max.x`: boxes one above the other overlapped as soon
+// as the lower one was long in x.
+TEST(BoundingBox, IntersectionComparesLikeAxes) {
+  BoundingBox low, high;
+  low.extend(Eigen::Vector3f(0.f, 0.f, 0.f));
+  low.extend(Eigen::Vector3f(5.f, 1.f, 1.f));
+  high.extend(Eigen::Vector3f(0.f, 0.f, 3.f));
+  high.extend(Eigen::Vector3f(5.f, 1.f, 4.f));
+  EXPECT_FALSE(low.intersects(high, 0.2f));
+  EXPECT_FALSE(high.intersects(low, 0.2f));
+  EXPECT_TRUE(low.intersects(high, 1.0f));  // gap 2 m: each box grown by 1 m touches
+  BoundingBox beside = high;
+  beside.min.z() = 0.5f;
+  EXPECT_TRUE(low.intersects(beside, 0.f));
+  beside.min.y() = 1.5f;
+  beside.max.y() = 2.f;
+  EXPECT_FALSE(low.intersects(beside, 0.2f));
+  EXPECT_TRUE(low.intersects(beside, 0.25f));
+}
+
+// An object low and long in x and another right above it, 1.6 m higher: two clusters.
+TEST(Clusterer, ClustersOneAboveTheOtherStaySeparate) {
+  Frame f;
+  for (int x = 0; x < 25; ++x) f.add({x, 0, 2}, true);
+  for (int x = 0; x < 3; ++x) f.add({x, 0, 10}, true);
+  Clusterer clusterer(unfiltered());
+  EXPECT_EQ(clusterer.cluster(f.hits, f.cloud, kVoxel).size(), 2u);
+}
+
+// A merges with B through a shared rim, and C is close to B only. Merging must carry B's voxels
+// into the merged cluster (Dynablox merged only the points, so C stayed apart and the box
+// covered A alone).
+TEST(Clusterer, MergedClustersKeepAllTheirVoxels) {
+  Frame f;
+  f.add({0, 0, 5}, true, 3);   // A's core
+  f.add({1, 0, 5}, false, 3);  // rim between A and B (claimed by A)
+  f.add({2, 0, 5}, true, 3);   // B's core
+  f.add({3, 0, 5}, false, 3);  // B's rim
+  f.add({4, 0, 6}, true, 3);   // C's core, diagonal to B's rim: not adjacent...
+  f.add({4, 0, 5}, false, 3);  // ...but its rim is face-adjacent to B's rim
+  Clusterer clusterer(unfiltered());
+  const auto clusters = clusterer.cluster(f.hits, f.cloud, kVoxel);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].voxels.size(), 6u);
+  EXPECT_EQ(clusters[0].points.size(), 18u);
+  EXPECT_FLOAT_EQ(clusters[0].box.min.x(), 0.1f);
+  EXPECT_FLOAT_EQ(clusters[0].box.max.x(), 0.9f);
+  EXPECT_FLOAT_EQ(clusters[0].box.max.z(), 1.3f);
+}
+
+TEST(Clusterer, RimIsOneVoxelDeepAndNeedsAnEverFreeSeed) {
+  Frame f;
+  f.add({0, 0, 0}, true);
+  f.add({1, 0, 0}, false);  // rim
+  f.add({2, 0, 0}, false);  // beyond the rim: static
+  f.add({9, 0, 0}, false);  // occupied, no ever-free seed anywhere near: static
+  Clusterer clusterer(unfiltered());
+  const auto clusters = clusterer.cluster(f.hits, f.cloud, kVoxel);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(as_set(clusters[0].voxels), (VoxelSet{{0, 0, 0}, {1, 0, 0}}));
+}
+
+TEST(Clusterer, DefaultFiltersKeepPersonSizedClusters) {
+  Clusterer clusterer;  // 25-2500 points, 0.25-2.5 m extent
+  auto column = [](int voxels, int points_each) {
+    Frame f;
+    for (int z = 0; z < voxels; ++z) f.add({0, 0, z}, true, points_each);
+    return f;
+  };
+  Frame person = column(8, 4);  // 32 points, 1.4 m tall
+  auto cs = clusterer.cluster(person.hits, person.cloud, kVoxel);
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_TRUE(clusterer.keep(cs[0]));
+  Frame sparse = column(8, 3);  // 24 points: too few
+  cs = clusterer.cluster(sparse.hits, sparse.cloud, kVoxel);
+  EXPECT_FALSE(clusterer.keep(cs[0]));
+  Frame speck = column(1, 30);  // all points at one place: extent 0
+  cs = clusterer.cluster(speck.hits, speck.cloud, kVoxel);
+  EXPECT_FALSE(clusterer.keep(cs[0]));
+  Frame pole = column(15, 4);  // 2.8 m
+  cs = clusterer.cluster(pole.hits, pole.cloud, kVoxel);
+  EXPECT_FALSE(clusterer.keep(cs[0]));
+}
+
+}  // namespace
+}  // namespace stepaside::perception
