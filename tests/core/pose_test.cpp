@@ -38,7 +38,7 @@ TEST(Pose3, ComposeInverseInterpolateAndPlanarParts) {
 }
 
 TEST(So3, ExpLogRoundTripIncludingSmallAndLargeAngles) {
-  for (const Eigen::Vector3d w : {Eigen::Vector3d(1e-9, -2e-9, 0), Eigen::Vector3d(0.3, -0.2, 0.1),
+  for (const Eigen::Vector3d& w : {Eigen::Vector3d(1e-9, -2e-9, 0), Eigen::Vector3d(0.3, -0.2, 0.1),
                                   Eigen::Vector3d(0, 0, 3.1), Eigen::Vector3d(-2.0, 1.0, 1.5)}) {
     EXPECT_TRUE(so3_log(so3_exp(w)).isApprox(w, 1e-9)) << w.transpose();
   }
