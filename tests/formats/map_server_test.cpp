@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/temp_dir.hpp"
 #include "formats/format_error.hpp"
 
 namespace stepaside::formats {
@@ -13,18 +14,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class MapServerTest : public ::testing::Test {
+class MapServerTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("stepaside_map_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-    return dir_ / name;
-  }
   std::string error_of(const std::filesystem::path& p) {
     try {
       load_map(p);
@@ -33,7 +24,6 @@ class MapServerTest : public ::testing::Test {
     }
     return "";
   }
-  std::filesystem::path dir_;
 };
 
 TEST_F(MapServerTest, AsciiPgmTrinaryWithRowsFlipped) {

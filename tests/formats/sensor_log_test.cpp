@@ -5,21 +5,14 @@
 
 #include <fstream>
 
+#include "common/temp_dir.hpp"
+
 namespace stepaside::formats {
 namespace {
 
 using ::testing::HasSubstr;
 
-class SensorLogTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("stepaside_log_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
-};
+using SensorLogTest = testing::TempDirTest;
 
 TEST_F(SensorLogTest, RoundTrip) {
   PointFrame f1{0.0, {{1.f, 2.f, 3.f, 40.f, 0.001f, kLabelStatic, 2}, {-1.f, 0.5f, 0.f, 200.f, 0.09f, 3, 1}}};

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/temp_dir.hpp"
 #include "formats/format_error.hpp"
 #include "sim/scenario.hpp"
 
@@ -71,19 +72,15 @@ TEST(ScenarioLoader, ReplaysRecordedPedestrians) {
   }
 }
 
-class BadScenario : public ::testing::Test {
+class BadScenario : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("stepaside_scn_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     fs::copy(kScenarios / "maps", dir_ / "maps", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // The error for a scenario made of a valid base with `extra` appended to one section.
   std::string error_of(const std::string& text) {
-    const fs::path p = dir_ / "s.yaml";
-    std::ofstream(p) << text;
+    const fs::path p = write("s.yaml", text);
     try {
       load_scenario(p);
     } catch (const formats::FormatError& e) {
@@ -91,7 +88,6 @@ class BadScenario : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
 };
 
 const std::string kRobot = "robot:\n  start: [0, 0, 0]\n";
