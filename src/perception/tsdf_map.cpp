@@ -55,7 +55,8 @@ void TsdfMap::integrate(const PosedCloud& cloud, std::int32_t frame) {
 }
 
 Block& TsdfMap::block_for(const BlockIndex& b, std::int32_t frame) {
-  Block& block = blocks_.get_or_allocate(b);
+  Block* found = blocks_.find(b);
+  Block& block = found != nullptr ? *found : blocks_.get_or_allocate(b);
   if (block.touched_frame != frame) {
     block.touched_frame = frame;
     touched_.push_back(&block);
@@ -98,7 +99,15 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
   BlockIndex cached_index(std::numeric_limits<int>::min(), 0, 0);
   Block* block = nullptr;
   int collisions = 0;
+  // Distance along the ray of the current voxel's centre's foot, kept up to date as the walk
+  // steps (one add per step instead of a dot product).
   const float half = 0.5f * voxel_size_;
+  float along = (static_cast<float>(idx[0]) * voxel_size_ + half - origin.x()) * dir.x() +
+                (static_cast<float>(idx[1]) * voxel_size_ + half - origin.y()) * dir.y() +
+                (static_cast<float>(idx[2]) * voxel_size_ + half - origin.z()) * dir.z();
+  const float along_step[3] = {static_cast<float>(step[0]) * voxel_size_ * dir.x(),
+                               static_cast<float>(step[1]) * voxel_size_ * dir.y(),
+                               static_cast<float>(step[2]) * voxel_size_ * dir.z()};
   while (true) {
     const BlockIndex b(idx[0] >> shift, idx[1] >> shift, idx[2] >> shift);
     if (b != cached_index) {
@@ -108,13 +117,7 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
     Voxel& v = block->voxels[blocks_.local_index(VoxelIndex(idx[0], idx[1], idx[2]))];
 
     // Projective signed distance: from the voxel centre's foot on the ray to the surface point.
-    float sdf = tau;
-    if (surface) {
-      const float along = (static_cast<float>(idx[0]) * voxel_size_ + half - origin.x()) * dir.x() +
-                          (static_cast<float>(idx[1]) * voxel_size_ + half - origin.y()) * dir.y() +
-                          (static_cast<float>(idx[2]) * voxel_size_ + half - origin.z()) * dir.z();
-      sdf = range - along;
-    }
+    const float sdf = surface ? range - along : tau;
     if (sdf >= tau) {
       if (v.last_update == frame) {
         if (++collisions >= config_.max_ray_collisions) return;
@@ -130,6 +133,7 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
     if (t_max[a] > length_vox) return;  // the next voxel lies beyond the sensor
     idx[a] += step[a];
     t_max[a] += t_delta[a];
+    along += along_step[a];
   }
 }
 

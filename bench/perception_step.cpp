@@ -1,0 +1,71 @@
+// The whole perception step so far (ever-free detection, clustering, TSDF integration, ever-free
+// update) on simulated MID360 frames of the hall, with a ceiling so that every beam returns
+// (about 20,000 points a frame). Frames are simulated and placed with ground-truth per-point
+// poses beforehand; the detector is warmed up on the first 4 s, then timed frame by frame on
+// the following ones, cycling.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "perception/dynamic_object_detector.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+
+namespace {
+
+using namespace stepaside;
+
+constexpr int kWarmupFrames = 40;
+constexpr int kTimedFrames = 40;
+
+std::vector<perception::PosedCloud> simulate(const std::string& scenario) {
+  sim::Scenario sc = sim::load_scenario(std::filesystem::path(STEPASIDE_SOURCE_DIR) / "scenarios" / scenario);
+  sc.duration = 0.1 * (kWarmupFrames + kTimedFrames);
+  sc.world.boxes.push_back({{0.0, 0.0, 3.1}, {30.0, 30.0, 0.2}, 0.0});  // ceiling at 3 m
+  sim::Simulator sim(sc);
+  std::unique_ptr<sim::Controller> controller;
+  if (sc.controller == "waypoints")
+    controller = std::make_unique<sim::WaypointsController>(sc.robot.path, sc.robot.loop_path, sc.waypoints);
+  else
+    controller = std::make_unique<sim::PassiveController>();
+  std::vector<StampedPose> trajectory = {{0.0, Pose3::from_pose2(sc.robot.start)}};
+  std::vector<perception::PosedCloud> clouds;
+  Command cmd;
+  while (!sim.done()) {
+    const sim::SensorData& data = sim.advance(cmd);
+    cmd = controller->step(data);
+    trajectory.erase(trajectory.begin(), trajectory.end() - 1);
+    trajectory.insert(trajectory.end(), data.truth_poses.begin(), data.truth_poses.end());
+    for (const PointFrame& f : data.lidar_frames)
+      clouds.push_back(perception::place_in_world(
+          f, [&](Time t) { return perception::pose_at(trajectory, t) * sim.T_base_lidar(); }));
+  }
+  return clouds;
+}
+
+void run(benchmark::State& state, const std::string& scenario) {
+  const auto clouds = simulate(scenario);
+  perception::DynamicObjectDetector detector;
+  for (int i = 0; i < kWarmupFrames; ++i) detector.process(clouds[static_cast<std::size_t>(i)]);
+  std::size_t next = kWarmupFrames, points = 0, objects = 0;
+  for (auto _ : state) {
+    const perception::PosedCloud& cloud = clouds[next];
+    const perception::Detection d = detector.process(cloud);
+    points += cloud.size();
+    objects += d.objects.size();
+    benchmark::DoNotOptimize(d.objects.data());
+    if (++next == clouds.size()) next = kWarmupFrames;
+  }
+  state.counters["points_per_frame"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kAvgIterations);
+  state.counters["objects_per_frame"] = benchmark::Counter(static_cast<double>(objects), benchmark::Counter::kAvgIterations);
+  state.counters["blocks"] = static_cast<double>(detector.map().blocks().block_count());
+}
+
+void BM_PerceptionStepStandingPersonWalking(benchmark::State& state) { run(state, "stationary_single.yaml"); }
+void BM_PerceptionStepTrottingStaticHall(benchmark::State& state) { run(state, "static_trot.yaml"); }
+
+BENCHMARK(BM_PerceptionStepStandingPersonWalking)->Unit(benchmark::kMillisecond)->Iterations(kTimedFrames);
+BENCHMARK(BM_PerceptionStepTrottingStaticHall)->Unit(benchmark::kMillisecond)->Iterations(kTimedFrames);
+
+}  // namespace
