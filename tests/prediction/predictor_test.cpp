@@ -1,0 +1,119 @@
+#include "prediction/predictor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace stepaside::prediction {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A person walking along +x at 1 m/s, seen at 10 Hz from t = 0 to t = 1 s.
+Predictor walking_person(TrackId id = 3) {
+  Predictor predictor;
+  for (int k = 0; k <= 10; ++k) predictor.update(id, 0.1 * k, Eigen::Vector2d(0.1 * k, 2.0));
+  return predictor;
+}
+
+TEST(Predictor, StartsUpdatesAndDropsTracks) {
+  Predictor predictor;
+  EXPECT_EQ(predictor.update(1, 0.0, Eigen::Vector2d(1.0, 2.0)), UpdateStatus::kStarted);
+  EXPECT_EQ(predictor.update(1, 0.1, Eigen::Vector2d(1.1, 2.0)), UpdateStatus::kUpdated);
+  EXPECT_EQ(predictor.update(2, 0.1, Eigen::Vector2d(-1.0, 0.0)), UpdateStatus::kStarted);
+  EXPECT_EQ(predictor.size(), 2u);
+  EXPECT_TRUE(predictor.drop(1));
+  EXPECT_FALSE(predictor.drop(1));
+  EXPECT_EQ(predictor.find(1), nullptr);
+  EXPECT_FALSE(predictor.predict(1, 1.0).has_value());
+  EXPECT_TRUE(predictor.predict_horizon(1, 1.0).empty());
+  EXPECT_NE(predictor.find(2), nullptr);
+}
+
+TEST(Predictor, PredictsAlongTheWalk) {
+  const Predictor predictor = walking_person();
+  const auto p = predictor.predict(3, 3.0);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->t, 3.0);
+  EXPECT_NEAR(p->mean.x(), 3.0, 0.2);
+  EXPECT_NEAR(p->mean.y(), 2.0, 0.05);
+}
+
+TEST(Predictor, HorizonSamplesEveryStepUpToTheHorizon) {
+  const Predictor predictor = walking_person();
+  const auto samples = predictor.predict_horizon(3, 1.05);
+  ASSERT_EQ(samples.size(), 30u);  // 3 s at 0.1 s
+  EXPECT_NEAR(samples.front().t, 1.15, 1e-12);
+  EXPECT_NEAR(samples.back().t, 4.05, 1e-12);
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    EXPECT_GT(samples[i].covariance.trace(), samples[i - 1].covariance.trace());
+}
+
+TEST(Predictor, RejectsBadMeasurementsAndKeepsTheTrack) {
+  Predictor predictor = walking_person();
+  const ConstantVelocityEkf before = *predictor.find(3);
+  EXPECT_EQ(predictor.update(3, kNaN, Eigen::Vector2d(1.1, 2.0)), UpdateStatus::kRejectedNotFinite);
+  EXPECT_EQ(predictor.update(3, 1.1, Eigen::Vector2d(kNaN, 2.0)), UpdateStatus::kRejectedNotFinite);
+  EXPECT_EQ(predictor.update(3, 1.1, Eigen::Vector2d(1.1, 2.0), Eigen::Matrix2d::Constant(kNaN)),
+            UpdateStatus::kRejectedNotFinite);
+  EXPECT_EQ(predictor.update(3, 0.5, Eigen::Vector2d(0.5, 2.0)), UpdateStatus::kRejectedOutOfOrder);
+  Eigen::Matrix2d indefinite;
+  indefinite << 0.01, 0.02, 0.02, 0.01;
+  EXPECT_EQ(predictor.update(3, 1.1, Eigen::Vector2d(1.1, 2.0), indefinite), UpdateStatus::kRejectedBadCovariance);
+  Eigen::Matrix2d asymmetric;
+  asymmetric << 0.01, 0.005, 0.0, 0.01;
+  EXPECT_EQ(predictor.update(3, 1.1, Eigen::Vector2d(1.1, 2.0), asymmetric), UpdateStatus::kRejectedBadCovariance);
+  // A bad first measurement starts no track.
+  EXPECT_EQ(predictor.update(9, 0.0, Eigen::Vector2d(kNaN, 0.0)), UpdateStatus::kRejectedNotFinite);
+  EXPECT_EQ(predictor.find(9), nullptr);
+
+  const ConstantVelocityEkf& after = *predictor.find(3);
+  EXPECT_EQ(after.time(), before.time());
+  EXPECT_EQ(after.state(), before.state());
+  EXPECT_EQ(after.covariance(), before.covariance());
+  EXPECT_STRNE(to_string(UpdateStatus::kRejectedOutOfOrder), "");
+}
+
+TEST(Predictor, FusesTwoMeasurementsAtTheSameTime) {
+  Predictor predictor = walking_person();
+  EXPECT_EQ(predictor.update(3, 1.0, Eigen::Vector2d(1.0, 2.1)), UpdateStatus::kUpdated);
+  EXPECT_EQ(predictor.find(3)->time(), 1.0);
+}
+
+TEST(Predictor, WeighsMeasurementsByTheirCovariance) {
+  // The same off-track detection moves the estimate less when it comes with a larger covariance.
+  Predictor sharp = walking_person(), blurred = walking_person();
+  const Eigen::Vector2d off_track(1.1, 2.5);
+  sharp.update(3, 1.1, off_track, 0.01 * 0.01 * Eigen::Matrix2d::Identity());
+  blurred.update(3, 1.1, off_track, 0.5 * 0.5 * Eigen::Matrix2d::Identity());
+  EXPECT_GT(sharp.find(3)->position().y(), 2.4);
+  EXPECT_LT(blurred.find(3)->position().y(), 2.1);
+}
+
+TEST(Predictor, QueriesBeforeTheLastMeasurementThrow) {
+  const Predictor predictor = walking_person();
+  EXPECT_THROW(predictor.predict(3, 0.5), std::invalid_argument);
+  EXPECT_THROW(predictor.predict(3, kNaN), std::invalid_argument);
+  EXPECT_THROW(predictor.predict_horizon(3, 0.5), std::invalid_argument);
+  EXPECT_NO_THROW(predictor.predict(3, 1.0));
+}
+
+TEST(Predictor, RejectsConfigsThatCannotWork) {
+  PredictorConfig config;
+  config.motion.measurement_noise = 0.0;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.motion.cross_track_noise = -1.0;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.horizon_step = 0.0;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.motion.process_noise = kNaN;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepaside::prediction
