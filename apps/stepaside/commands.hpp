@@ -10,4 +10,8 @@ namespace stepaside::cli {
 void add_sim_command(CLI::App& app);       // stepaside sim
 void add_defaults_command(CLI::App& app);  // stepaside defaults
 
+/// The `eval` parent command, created on first use: each `eval X` adds itself under it.
+CLI::App& eval_command(CLI::App& app);
+void add_eval_prediction_command(CLI::App& app);  // stepaside eval prediction
+
 }  // namespace stepaside::cli

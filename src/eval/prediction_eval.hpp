@@ -1,0 +1,81 @@
+#pragma once
+// `stepaside eval prediction`: the prediction EKF on recorded pedestrian trajectories (ETH/UCY)
+// with the standard protocol (8 observed positions, 12 predicted, at the file's row spacing),
+// against the constant-velocity baseline of Schoeller et al. 2020 ("CVM OUR": the last observed
+// displacement repeated), and the calibration of the EKF's covariance (coverage of the 95%
+// ellipse). Writes prediction.json.
+//
+// Windows: every run of observed + predicted consecutive rows of one person, rows exactly one
+// frame step apart, starting at every row (stride 1, as Social-GAN's loader). Unlike that
+// loader, a window does not need a second person in the scene.
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "core/time.hpp"
+#include "formats/pedestrian_trajectories.hpp"
+#include "prediction/constant_velocity_ekf.hpp"
+
+namespace stepaside::eval {
+
+struct PredictionProtocol {
+  int observed_steps = 8;
+  int predicted_steps = 12;
+};
+
+/// The squared Mahalanobis distance inside which a 2D Gaussian holds 95% (chi-square, 2 dof).
+inline constexpr double kChiSquare2Dof95 = 5.991464547107979;
+
+/// One person's observed-then-future positions with their times (s).
+struct PredictionWindow {
+  std::int64_t person_id = 0;
+  std::vector<Time> t;
+  std::vector<Eigen::Vector2d> positions;
+};
+
+/// The file's frame step: the most common frame difference between a person's consecutive
+/// rows (ETH obsmat 6, the Social-GAN files 10). Throws std::invalid_argument if no person has
+/// two rows.
+std::int64_t detect_frame_step(const std::vector<formats::PedestrianTrack>& tracks);
+
+/// All protocol windows; `seconds_per_frame` converts frame numbers to time.
+std::vector<PredictionWindow> cut_windows(const std::vector<formats::PedestrianTrack>& tracks,
+                                          std::int64_t frame_step, double seconds_per_frame,
+                                          const PredictionProtocol& protocol = {});
+
+/// Errors per predicted step k (1-based index k-1), averaged over windows.
+struct PredictionMetrics {
+  std::size_t windows = 0;
+  std::vector<double> ekf_error_m, cv_error_m;  ///< mean displacement error at step k
+  std::vector<double> coverage_95;              ///< EKF: fraction inside the 95% ellipse at step k
+  double ekf_ade_m = 0.0, ekf_fde_m = 0.0, cv_ade_m = 0.0, cv_fde_m = 0.0;
+  double coverage_95_overall = 0.0;
+};
+
+/// Runs both predictors on every window (each window needs observed + predicted points).
+PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windows,
+                                      const prediction::ConstantVelocityConfig& config,
+                                      const PredictionProtocol& protocol = {});
+
+struct PredictionEvalOptions {
+  std::filesystem::path data;       ///< a pedestrian file (formats/pedestrian_trajectories.hpp)
+  double seconds_per_frame = 0.04;  ///< 0.4 s per 10 frames: Hotel, Zara; ETH is 0.4 s per 6
+  std::filesystem::path out_dir;
+  prediction::ConstantVelocityConfig motion;
+  PredictionProtocol protocol;
+};
+
+struct PredictionEvalResult {
+  nlohmann::json summary;  ///< what prediction.json holds
+  std::filesystem::path summary_path;
+};
+
+/// Reads the file, evaluates, writes out_dir/prediction.json. Throws formats::FormatError for a
+/// bad file and std::invalid_argument when it has no complete window.
+PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options);
+
+}  // namespace stepaside::eval
