@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "eval/prediction_eval.hpp"
@@ -44,13 +46,23 @@ void run_eval_prediction(const EvalPredictionArgs& args) {
   }
   const eval::PredictionEvalResult r = eval::run_prediction_eval(options);
   const auto& s = r.summary;
-  std::vector<double> coverage;
-  for (const auto& step : s["per_step"]) coverage.push_back(step["coverage_95"].get<double>());
+  std::vector<double> coverage, walking, slow;
+  for (const auto& step : s["per_step"]) {
+    coverage.push_back(step["coverage_95"].get<double>());
+    if (!step["coverage_95_walking"].is_null()) walking.push_back(step["coverage_95_walking"].get<double>());
+    if (!step["coverage_95_slow"].is_null()) slow.push_back(step["coverage_95_slow"].get<double>());
+  }
+  const auto range = [](const std::vector<double>& v) {
+    return v.empty() ? std::string("-")
+                     : fmt::format("{:.3f} .. {:.3f}", *std::min_element(v.begin(), v.end()),
+                                   *std::max_element(v.begin(), v.end()));
+  };
   fmt::print("{}: {} trajectories, {} observed + {} predicted steps of {:.3f} s\n", args.data.string(),
              s["trajectories"].get<std::size_t>(), args.observed, args.predicted, s["step_s"].get<double>());
-  fmt::print("  EKF  ADE {:.3f} m  FDE {:.3f} m   coverage_95 {:.3f} (per step {:.3f} .. {:.3f})\n",
-             s["ade_m"].get<double>(), s["fde_m"].get<double>(), s["coverage_95"].get<double>(),
-             *std::min_element(coverage.begin(), coverage.end()), *std::max_element(coverage.begin(), coverage.end()));
+  fmt::print("  EKF  ADE {:.3f} m  FDE {:.3f} m   coverage_95 {:.3f} (per step {})\n", s["ade_m"].get<double>(),
+             s["fde_m"].get<double>(), s["coverage_95"].get<double>(), range(coverage));
+  fmt::print("       per step: walking ({} trajectories) {}, slow {}\n", s["walking_trajectories"].get<std::size_t>(),
+             range(walking), range(slow));
   fmt::print("  CV   ADE {:.3f} m  FDE {:.3f} m\n", s["cv"]["ade_m"].get<double>(), s["cv"]["fde_m"].get<double>());
   fmt::print("summary: {}\n", r.summary_path.string());
 }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -55,6 +56,8 @@ PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windo
   m.ekf_error_m.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.cv_error_m.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.coverage_95.assign(static_cast<std::size_t>(n_pred), 0.0);
+  m.coverage_95_walking.assign(static_cast<std::size_t>(n_pred), 0.0);
+  m.coverage_95_slow.assign(static_cast<std::size_t>(n_pred), 0.0);
   const Eigen::Matrix2d R = config.measurement_noise * config.measurement_noise * Eigen::Matrix2d::Identity();
   for (const auto& w : windows) {
     if (w.t.size() != length || w.positions.size() != length)
@@ -62,6 +65,8 @@ PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windo
                                   " does not have observed + predicted points");
     prediction::ConstantVelocityEkf ekf(config, w.t[0], w.positions[0], R);
     for (int i = 1; i < n_obs; ++i) ekf.update(w.t[i], w.positions[i], R);
+    const bool walking = ekf.velocity().norm() > kWalkingSpeed;
+    m.walking_windows += walking ? 1 : 0;
     const Eigen::Vector2d& last = w.positions[n_obs - 1];
     const Eigen::Vector2d cv_velocity = (last - w.positions[n_obs - 2]) / (w.t[n_obs - 1] - w.t[n_obs - 2]);
     for (int k = 0; k < n_pred; ++k) {
@@ -70,15 +75,21 @@ PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windo
       const prediction::PositionPrediction pred = ekf.predict(w.t[i]);
       const Eigen::Vector2d e = w.positions[i] - pred.mean;
       m.ekf_error_m[ks] += e.norm();
-      m.coverage_95[ks] += e.dot(pred.covariance.ldlt().solve(e)) <= kChiSquare2Dof95 ? 1.0 : 0.0;
+      const double inside = e.dot(pred.covariance.ldlt().solve(e)) <= kChiSquare2Dof95 ? 1.0 : 0.0;
+      m.coverage_95[ks] += inside;
+      (walking ? m.coverage_95_walking : m.coverage_95_slow)[ks] += inside;
       m.cv_error_m[ks] += (w.positions[i] - (last + (w.t[i] - w.t[n_obs - 1]) * cv_velocity)).norm();
     }
   }
   m.windows = windows.size();
   if (m.windows == 0) return m;
   const double n = static_cast<double>(m.windows);
+  const double n_walking = static_cast<double>(m.walking_windows), n_slow = n - n_walking;
   for (int k = 0; k < n_pred; ++k) {
     const std::size_t ks = static_cast<std::size_t>(k);
+    // A group without windows has no coverage: NaN, written as null.
+    m.coverage_95_walking[ks] = n_walking > 0 ? m.coverage_95_walking[ks] / n_walking : std::nan("");
+    m.coverage_95_slow[ks] = n_slow > 0 ? m.coverage_95_slow[ks] / n_slow : std::nan("");
     m.ekf_error_m[ks] /= n;
     m.cv_error_m[ks] /= n;
     m.coverage_95[ks] /= n;
@@ -102,6 +113,8 @@ struct JsonWriter {
   }
 };
 
+nlohmann::json nullable(double value) { return std::isnan(value) ? nlohmann::json() : nlohmann::json(value); }
+
 }  // namespace
 
 PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options) {
@@ -123,6 +136,8 @@ PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options) {
   j["observed_steps"] = options.protocol.observed_steps;
   j["predicted_steps"] = options.protocol.predicted_steps;
   j["trajectories"] = m.windows;
+  j["walking_trajectories"] = m.walking_windows;
+  j["walking_speed_mps"] = kWalkingSpeed;
   j["people"] = tracks.size();
   nlohmann::json motion;
   JsonWriter writer{motion};
@@ -139,7 +154,9 @@ PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options) {
                              {"t_s", static_cast<double>(k + 1) * j["step_s"].get<double>()},
                              {"ekf_error_m", m.ekf_error_m[k]},
                              {"cv_error_m", m.cv_error_m[k]},
-                             {"coverage_95", m.coverage_95[k]}});
+                             {"coverage_95", m.coverage_95[k]},
+                             {"coverage_95_walking", nullable(m.coverage_95_walking[k])},
+                             {"coverage_95_slow", nullable(m.coverage_95_slow[k])}});
 
   std::filesystem::create_directories(options.out_dir);
   PredictionEvalResult result{j, options.out_dir / "prediction.json"};

@@ -30,6 +30,11 @@ struct PredictionProtocol {
 /// The squared Mahalanobis distance inside which a 2D Gaussian holds 95% (chi-square, 2 dof).
 inline constexpr double kChiSquare2Dof95 = 5.991464547107979;
 
+/// m/s: a window whose EKF speed at the last observation is above this counts as walking.
+/// Coverage is also reported for walking and slow people apart, because a model can reach 95%
+/// overall by over-covering one group and under-covering the other.
+inline constexpr double kWalkingSpeed = 0.5;
+
 /// One person's observed-then-future positions with their times (s).
 struct PredictionWindow {
   std::int64_t person_id = 0;
@@ -52,6 +57,8 @@ struct PredictionMetrics {
   std::size_t windows = 0;
   std::vector<double> ekf_error_m, cv_error_m;  ///< mean displacement error at step k
   std::vector<double> coverage_95;              ///< EKF: fraction inside the 95% ellipse at step k
+  std::size_t walking_windows = 0;              ///< with EKF speed > kWalkingSpeed
+  std::vector<double> coverage_95_walking, coverage_95_slow;  ///< the same, per group
   double ekf_ade_m = 0.0, ekf_fde_m = 0.0, cv_ade_m = 0.0, cv_fde_m = 0.0;
   double coverage_95_overall = 0.0;
 };

@@ -15,14 +15,13 @@ namespace stepaside::prediction {
 
 struct ConstantVelocityConfig {
   // The acceleration noise has density Qc = q0 I + q_along v v^T + q_cross (|v|^2 I - v v^T)
-  // (m^2/s^3), v the estimated velocity: how far a person strays from a straight line grows
-  // with their speed (a random turn rate moves a fast walker further), and a standing person
-  // barely moves. Tuned on ETH, Hotel and Zara01 with `stepaside eval prediction`; the search
-  // and the figures are in docs/prediction.md. q0 is 0: any floor made the standing people of
-  // Hotel's tram stop over-covered, and a minimum clearance is the conflict test's job.
-  double process_noise = 0.0;           ///< q0, m^2/s^3
-  double along_track_noise = 2.0;       ///< q_along, 1/s
-  double cross_track_noise = 2.0;       ///< q_cross (turn-rate density), rad^2/s
+  // (m^2/s^3), v the estimated velocity. The speed-scaled terms are off by default: on ETH,
+  // Hotel and Zara01 they won aggregate coverage only by giving walkers ellipses ten times
+  // their error while standing people stayed under-covered. q0 = 0.03 keeps walkers and slow
+  // people near 95% separately (docs/prediction.md has the search and the figures).
+  double process_noise = 0.03;          ///< q0, m^2/s^3
+  double along_track_noise = 0.0;       ///< q_along, 1/s
+  double cross_track_noise = 0.0;       ///< q_cross (turn-rate density), rad^2/s
   double measurement_noise = 0.05;      ///< m; fits ETH's annotations and a LiDAR centroid
   double initial_velocity_sigma = 1.0;  ///< m/s; a walker's speed is about 1.3 m/s
 
