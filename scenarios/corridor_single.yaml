@@ -7,7 +7,8 @@ seed: 1
 controller: waypoints
 world:
   map: maps/corridor.yaml
-  wall_height: 2.2
+  wall_height: 2.5
+  ceiling: 2.5            # indoors: the LiDAR sees a ceiling
 robot:
   start: [0.0, 0.0, 0.0]
   task: {goal: [20.0, 0.0, 0.0]}

@@ -7,7 +7,8 @@ seed: 1
 controller: waypoints
 world:
   map: maps/corridor.yaml
-  wall_height: 2.2
+  wall_height: 2.5
+  ceiling: 2.5            # indoors: the LiDAR sees a ceiling
   boxes: [{center: [10.0, 0.8, 0.3], size: [0.5, 0.5, 0.6], yaw: 0.0}]
 robot:
   start: [0.0, 0.0, 0.0]

@@ -8,6 +8,7 @@ controller: waypoints
 world:
   map: maps/hall.yaml
   wall_height: 2.5
+  ceiling: 2.5            # indoors: the LiDAR sees a ceiling
   cylinders:
     - {center: [-3.0, 3.5], radius: 0.3, height: 2.5}
     - {center: [3.0, 3.5], radius: 0.3, height: 2.5}

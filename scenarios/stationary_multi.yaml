@@ -7,6 +7,7 @@ seed: 1
 world:
   map: maps/hall.yaml
   wall_height: 2.5
+  ceiling: 2.5            # indoors: the LiDAR sees a ceiling
   cylinders: [{center: [-3.0, 3.5], radius: 0.3, height: 2.5}]
   boxes: [{center: [3.5, -4.0, 0.4], size: [1.2, 0.8, 0.8], yaw: 0.3}]
 robot:

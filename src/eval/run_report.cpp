@@ -123,19 +123,19 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
                       std::find_if(recent_poses_.begin(), recent_poses_.end(), [&](const StampedPose& p) { return p.t >= keep_from; }));
   if (!data.lidar_frames.empty()) {
     const PointFrame& f = data.lidar_frames.back();
-    // Place every point with the pose at its own time; keep what stands above the floor (a
-    // top-down view of floor returns is only noise), then thin to the display budget.
-    std::vector<std::pair<Eigen::Vector3d, std::int32_t>> above;
+    // Place every point with the pose at its own time; keep what stands between floor and
+    // ceiling (seen from above, those returns are only noise), then thin to the display budget.
+    std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept;
     for (const LidarPoint& p : f.points) {
       const Pose3 T_world_lidar = pose_at(recent_poses_, f.stamp + p.dt, truth.T_world_base) * T_base_lidar_;
       const Eigen::Vector3d w = T_world_lidar * Eigen::Vector3d(p.x, p.y, p.z);
-      if (w.z() > config_.floor_height) above.emplace_back(w, p.label);
+      if (w.z() > config_.floor_height && w.z() < config_.top_height) kept.emplace_back(w, p.label);
     }
-    const std::size_t n = above.size();
+    const std::size_t n = kept.size();
     const std::size_t stride = std::max<std::size_t>(1, (n + config_.max_points_per_frame - 1) / config_.max_points_per_frame);
     std::string xy, labels;
     for (std::size_t i = 0; i < n; i += stride) {
-      const auto& [w, label] = above[i];
+      const auto& [w, label] = kept[i];
       // Centimetres in int16: +-327 m around the origin, ample for a building.
       for (double c : {w.x(), w.y()}) {
         const auto v = static_cast<std::int16_t>(std::clamp(std::lround(c * 100.0), -32767L, 32767L));

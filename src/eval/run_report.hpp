@@ -18,11 +18,13 @@ namespace stepaside::eval {
 struct RunReportConfig {
   int max_points_per_frame = 1500;  ///< LiDAR points kept per frame for display
   double floor_height = 0.1;        ///< m; returns below are floor and are not drawn
+  double top_height = 2.0;          ///< m; returns above (ceilings) are not drawn either
 
   template <class V>
   void visit(V& v) {
     v("max_points_per_frame", max_points_per_frame, "LiDAR points kept per frame in the report");
     v("floor_height", floor_height, "returns below this height are floor and not drawn, m");
+    v("top_height", top_height, "returns above this height (ceilings) are not drawn, m");
   }
 };
 

@@ -23,6 +23,7 @@ struct WorldSpec {
   std::filesystem::path map_file;  ///< empty: no map (an open floor)
   OccupancyGrid map;
   double wall_height = 2.0;        ///< m, occupied map cells are extruded to this height
+  double ceiling_height = 0.0;     ///< m, a ceiling plane (indoors); 0: open sky
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
 };

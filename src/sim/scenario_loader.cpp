@@ -45,7 +45,7 @@ std::vector<T> read_config_list(const YamlNode& node) {
 }
 
 void read_world(const YamlNode& node, WorldSpec& world) {
-  node.expect_only({"map", "wall_height", "boxes", "cylinders"});
+  node.expect_only({"map", "wall_height", "ceiling", "boxes", "cylinders"});
   if (auto map = node.find("map")) {
     world.map_file = map->resolve_path();
     if (!std::filesystem::exists(world.map_file))
@@ -53,6 +53,7 @@ void read_world(const YamlNode& node, WorldSpec& world) {
     world.map = formats::load_map(world.map_file);
   }
   if (auto h = node.find("wall_height")) world.wall_height = positive(*h);
+  if (auto c = node.find("ceiling")) world.ceiling_height = positive(*c);
   if (auto boxes = node.find("boxes")) {
     world.boxes = read_config_list<Box>(*boxes);
     for (const auto& e : boxes->elements())

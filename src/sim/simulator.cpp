@@ -22,7 +22,7 @@ Simulator::Simulator(const Scenario& scenario, const SimOptions& options)
     : scenario_(scenario),
       options_(options),
       world_(scenario.world.map, scenario.world.wall_height, scenario.world.boxes,
-             scenario.world.cylinders),
+             scenario.world.cylinders, scenario.world.ceiling_height),
       crowd_(scenario.humans, &world_.distance_field(), scenario.social_force,
              derive_seed(scenario.seed, "crowd")),
       min_clearance_(std::numeric_limits<double>::infinity()) {

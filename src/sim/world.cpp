@@ -12,6 +12,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Diffuse albedos at 905 nm, distinct so that intensity tells surfaces apart in a cloud.
 constexpr float kFloorReflectivity = 0.25f;     // grey concrete or linoleum
+constexpr float kCeilingReflectivity = 0.7f;    // painted plaster
 constexpr float kWallReflectivity = 0.65f;      // painted plaster
 constexpr float kBoxReflectivity = 0.45f;       // cardboard, wood
 constexpr float kCylinderReflectivity = 0.55f;  // concrete pillar, plastic bin
@@ -141,9 +142,10 @@ void box_bounds(const Box& box, Eigen::Vector2d& lo, Eigen::Vector2d& hi) {
 }  // namespace
 
 StaticWorld::StaticWorld(OccupancyGrid map, double wall_height, std::vector<Box> boxes,
-                         std::vector<Cylinder> cylinders)
+                         std::vector<Cylinder> cylinders, double ceiling_height)
     : map_(std::move(map)),
       wall_height_(wall_height),
+      ceiling_height_(ceiling_height),
       boxes_(std::move(boxes)),
       cylinders_(std::move(cylinders)) {
   for (const Box& box : boxes_) box_axes_.emplace_back(std::cos(box.yaw), std::sin(box.yaw));
@@ -238,6 +240,12 @@ std::optional<RayHit> StaticWorld::cast(const Eigen::Vector3d& origin, const Eig
     take(0.0, -dir, kFloorReflectivity);
   } else if (dir.z() < 0.0 && -origin.z() / dir.z() <= reach) {
     take(-origin.z() / dir.z(), Eigen::Vector3d::UnitZ(), kFloorReflectivity);
+  }
+  // The ceiling, indoors: the half-space z >= ceiling_height.
+  if (ceiling_height_ > 0.0) {
+    const double above = ceiling_height_ - origin.z();
+    if (above <= 0.0) take(0.0, -dir, kCeilingReflectivity);
+    else if (dir.z() > 0.0 && above / dir.z() <= reach) take(above / dir.z(), -Eigen::Vector3d::UnitZ(), kCeilingReflectivity);
   }
 
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();

@@ -58,8 +58,9 @@ class StaticWorld {
  public:
   StaticWorld() = default;
   /// `map` may be empty (an open floor). Walls are extruded from z = 0 to `wall_height`.
+  /// `ceiling_height` > 0 closes the world with a ceiling plane there (indoors); 0 is open sky.
   StaticWorld(OccupancyGrid map, double wall_height, std::vector<Box> boxes,
-              std::vector<Cylinder> cylinders);
+              std::vector<Cylinder> cylinders, double ceiling_height = 0.0);
 
   /// Nearest hit along origin + s * dir for s in (0, max_range]; dir must be a unit vector.
   /// (Range 0 if the origin is inside a solid.)
@@ -79,6 +80,7 @@ class StaticWorld {
 
   const OccupancyGrid& map() const { return map_; }
   double wall_height() const { return wall_height_; }
+  double ceiling_height() const { return ceiling_height_; }
   const std::vector<Box>& boxes() const { return boxes_; }
   const std::vector<Cylinder>& cylinders() const { return cylinders_; }
 
@@ -92,6 +94,7 @@ class StaticWorld {
 
   OccupancyGrid map_;
   double wall_height_ = 2.0;
+  double ceiling_height_ = 0.0;
   std::vector<Box> boxes_;
   std::vector<Cylinder> cylinders_;
   std::vector<Eigen::Vector2d> box_axes_;  ///< (cos yaw, sin yaw) of each box

@@ -242,5 +242,21 @@ TEST(StaticWorld, DiscCollision) {
   EXPECT_FALSE(world.disc_collides({1.5, 1.2}, 0.19));
 }
 
+TEST(StaticWorld, CeilingClosesTheSkyIndoors) {
+  const StaticWorld open(OccupancyGrid(), 2.0, {}, {});
+  const StaticWorld indoors(OccupancyGrid(), 2.0, {}, {}, 2.5);
+  const Eigen::Vector3d origin(0.0, 0.0, 0.5);
+  const Eigen::Vector3d up45 = Eigen::Vector3d(1.0, 0.0, 1.0).normalized();
+  EXPECT_FALSE(open.cast(origin, up45, 40.0).has_value());
+  const auto hit = indoors.cast(origin, up45, 40.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range, 2.0 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(hit->normal.z(), -1.0, 1e-12);
+  EXPECT_EQ(hit->label, kLabelStatic);
+  // Downward rays still meet the floor first; a ray beyond range meets nothing.
+  EXPECT_NEAR(indoors.cast(origin, -up45, 40.0)->range, 0.5 * std::sqrt(2.0), 1e-12);
+  EXPECT_FALSE(indoors.cast(origin, up45, 2.0).has_value());
+}
+
 }  // namespace
 }  // namespace stepaside::sim
