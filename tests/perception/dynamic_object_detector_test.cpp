@@ -66,11 +66,11 @@ TEST(DynamicObjectDetector, FindsTheWalkingPersonWithGroundTruthPoses) {
   std::cout << "stationary_single 3-7 s: precision " << s.precision() << " recall " << s.recall()
             << " (tp " << s.tp << " fp " << s.fp << " fn " << s.fn << "), objects/frame "
             << static_cast<double>(s.objects) / static_cast<double>(s.frames) << "\n";
-  EXPECT_GT(s.tp, 4000);
+  EXPECT_GT(s.tp, 8000);
   EXPECT_GE(s.precision(), 0.98);
-  // Most misses are the upper body within 2 m of the robot: the beams through that space rise
-  // into the open sky of the ceiling-less hall and return nothing, so it is never seen free.
-  EXPECT_GE(s.recall(), 0.5);
+  // Measured 0.97 with the hall's ceiling (without one the beams above the person went to the
+  // sky, that space was never seen free, and recall was 0.57).
+  EXPECT_GE(s.recall(), 0.9);
   EXPECT_NEAR(static_cast<double>(s.objects) / static_cast<double>(s.frames), 1.0, 0.15);
 }
 
