@@ -77,13 +77,13 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   double result_real_time_factor = 0.0;
   ProgressBar bar(fmt::format("sim {}", sc.name), options.progress);
   const auto wall_start = std::chrono::steady_clock::now();
-  sim::SensorData data;
-  data.truth = sim.truth();
-  data.time = sim.time();
-  report.add(data, sim.person_clearances());
+  sim::SensorData start;  // the scene before the first period: no sensor data yet
+  start.truth = sim.truth();
+  start.time = sim.time();
+  report.add(start, sim.person_clearances());
   Command cmd;
   while (!sim.done()) {
-    data = sim.advance(cmd);
+    const sim::SensorData& data = sim.advance(cmd);
     cmd = controller->step(data);
     report.add(data, sim.person_clearances());
     if (recorder) {
