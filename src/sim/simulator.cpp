@@ -12,10 +12,6 @@ namespace {
 
 std::int64_t steps_for(double seconds, double step) { return std::llround(seconds / step); }
 
-Pose3 mount_pose(const Mid360Config& c) {
-  return {quaternion_from_rpy(c.mount_rpy.x(), c.mount_rpy.y(), c.mount_rpy.z()), c.mount_xyz};
-}
-
 }  // namespace
 
 Simulator::Simulator(const Scenario& scenario, const SimOptions& options)
@@ -36,7 +32,7 @@ Simulator::Simulator(const Scenario& scenario, const SimOptions& options)
     base_.emplace(scenario.robot.limits, scenario.robot.gait, scenario.robot.start, 0.0);
     if (options.sensors) {
       lidar_.emplace(scenario.lidar, derive_seed(scenario.seed, "lidar"));
-      const Pose3 T_base_imu = mount_pose(scenario.lidar) * Pose3(Eigen::Quaterniond::Identity(), scenario.imu.lidar_to_imu);
+      const Pose3 T_base_imu = lidar_->T_base_lidar() * Pose3(Eigen::Quaterniond::Identity(), scenario.imu.lidar_to_imu);
       imu_.emplace(scenario.imu, T_base_imu, derive_seed(scenario.seed, "imu"));
     }
   }
