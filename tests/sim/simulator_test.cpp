@@ -131,8 +131,8 @@ TEST(Simulator, CounterfactualRunHasNoRobotAndIdenticalPeopleWhenTheyNeverMeetIt
   while (!without.done()) without.advance({});
   EXPECT_TRUE(with.collisions().empty());
   EXPECT_TRUE(std::isinf(without.min_person_clearance()));
-  const auto& a = with.truth().people[0];
-  const auto& b = without.truth().people[0];
+  const PersonState a = with.truth().people[0];  // truth() returns by value: copy, don't refer
+  const PersonState b = without.truth().people[0];
   EXPECT_EQ(a.arrival_time, b.arrival_time);
   EXPECT_EQ(a.path_length, b.path_length);
 }
