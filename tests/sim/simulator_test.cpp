@@ -124,8 +124,10 @@ TEST(Simulator, WallCollisionIsDetected) {
 TEST(Simulator, CounterfactualRunHasNoRobotAndIdenticalPeopleWhenTheyNeverMeetIt) {
   Scenario sc = open_floor(10.0);
   sc.humans[0].model = HumanSpec::Model::kSocialForce;
-  sc.humans[0].start = {-4.0, 6.0};  // far from the robot
-  sc.humans[0].waypoints = {{4.0, 6.0}};
+  // 50 m away the robot's social force is below the crowd's cut-off (exp(-d/B) < e^-30), so
+  // only the random draws could make the runs differ, and they must not depend on the robot.
+  sc.humans[0].start = {-4.0, 50.0};
+  sc.humans[0].waypoints = {{4.0, 50.0}};
   Simulator with(sc), without(sc, {.robot_present = false, .sensors = false});
   while (!with.done()) with.advance({});
   while (!without.done()) without.advance({});
