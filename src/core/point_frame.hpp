@@ -26,9 +26,6 @@ struct LidarPoint {
 struct PointFrame {
   Time stamp = 0.0;  ///< time of the first point of the frame
   std::vector<LidarPoint> points;
-
-  /// Time of the last point (or the stamp for an empty frame).
-  Time end_time() const { return points.empty() ? stamp : stamp + points.back().dt; }
 };
 
 }  // namespace stepaside

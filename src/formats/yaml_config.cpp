@@ -80,13 +80,6 @@ std::vector<YamlNode> YamlNode::elements() const {
   return out;
 }
 
-std::vector<std::string> YamlNode::keys() const {
-  std::vector<std::string> out;
-  if (node_.IsMap())
-    for (const auto& kv : node_) out.push_back(kv.first.Scalar());
-  return out;
-}
-
 namespace {
 // Levenshtein distance, to suggest the key a typo meant.
 std::size_t edit_distance(std::string_view a, std::string_view b) {

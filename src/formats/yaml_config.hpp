@@ -30,7 +30,6 @@ class YamlNode {
                               const std::filesystem::path& directory = std::filesystem::current_path());
 
   bool is_map() const { return node_.IsMap(); }
-  bool is_sequence() const { return node_.IsSequence(); }
   bool is_null() const { return !node_ || node_.IsNull(); }
   bool has(std::string_view key) const;
   /// The child at `key`; missing is an error.
@@ -39,8 +38,6 @@ class YamlNode {
   std::optional<YamlNode> find(std::string_view key) const;
   /// Elements of a sequence (an error if this is not one).
   std::vector<YamlNode> elements() const;
-  /// Keys of a map in file order.
-  std::vector<std::string> keys() const;
 
   template <class T>
   T as() const;
@@ -57,8 +54,6 @@ class YamlNode {
   /// "file:line:col"
   std::string where() const;
   const std::string& path() const { return key_path_; }
-  /// Directory of the file, to resolve relative paths in it.
-  const std::filesystem::path& directory() const { return file_->directory; }
   /// A path written in this file, relative to the file's directory unless absolute.
   std::filesystem::path resolve_path() const;
   [[noreturn]] void fail(std::string_view what) const;

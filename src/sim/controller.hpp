@@ -72,7 +72,6 @@ class WaypointsController final : public Controller {
   WaypointsController(std::vector<Eigen::Vector2d> path, bool loop, const WaypointsConfig& config = {});
   std::string name() const override { return "waypoints"; }
   Command step(const SensorData& data) override;
-  bool finished() const { return next_ >= path_.size(); }
 
  private:
   std::vector<Eigen::Vector2d> path_;

@@ -44,7 +44,6 @@ class Simulator {
   const StaticWorld& world() const { return world_; }
   Time time() const;
   bool done() const { return step_ >= end_step_; }
-  double control_period() const { return 1.0 / scenario_.lidar.frame_rate; }
 
   /// Holds `cmd` for one control period and returns what the sensors produced in it.
   const SensorData& advance(const Command& cmd);
