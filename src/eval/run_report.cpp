@@ -51,18 +51,25 @@ nlohmann::json run_lengths(const OccupancyGrid& g) {
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
-// The pose at time t from the recent trajectory samples (nearest pair, interpolated).
-Pose3 pose_at(const std::vector<StampedPose>& poses, Time t, const Pose3& fallback) {
-  if (poses.empty()) return fallback;
-  if (t <= poses.front().t) return poses.front().pose;
-  for (std::size_t i = 1; i < poses.size(); ++i) {
-    if (t <= poses[i].t) {
-      const double s = (t - poses[i - 1].t) / std::max(1e-12, poses[i].t - poses[i - 1].t);
-      return Pose3::interpolate(poses[i - 1].pose, poses[i].pose, s);
-    }
+// Poses along a trajectory for queries in increasing time: the cursor only moves forward, so a
+// frame's time-ordered points cost one pass over the samples.
+class TrajectoryCursor {
+ public:
+  TrajectoryCursor(const std::vector<StampedPose>& poses, const Pose3& fallback) : poses_(poses), fallback_(fallback) {}
+  Pose3 at(Time t) {
+    if (poses_.empty()) return fallback_;
+    if (t <= poses_.front().t) return poses_.front().pose;
+    while (i_ < poses_.size() && poses_[i_].t < t) ++i_;
+    if (i_ == poses_.size()) return poses_.back().pose;
+    const double s = (t - poses_[i_ - 1].t) / std::max(1e-12, poses_[i_].t - poses_[i_ - 1].t);
+    return Pose3::interpolate(poses_[i_ - 1].pose, poses_[i_].pose, s);
   }
-  return poses.back().pose;
-}
+
+ private:
+  const std::vector<StampedPose>& poses_;
+  Pose3 fallback_;
+  std::size_t i_ = 1;
+};
 
 }  // namespace
 
@@ -123,11 +130,16 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
                       std::find_if(recent_poses_.begin(), recent_poses_.end(), [&](const StampedPose& p) { return p.t >= keep_from; }));
   if (!data.lidar_frames.empty()) {
     const PointFrame& f = data.lidar_frames.back();
-    // Place every point with the pose at its own time; keep what stands between floor and
-    // ceiling (seen from above, those returns are only noise), then thin to the display budget.
+    // Place candidate points (a few times the display budget, evenly thinned) with the pose at
+    // their own time; keep what stands between floor and ceiling (seen from above, those
+    // returns are only noise), then thin to the budget.
+    const std::size_t candidates = 4 * static_cast<std::size_t>(config_.max_points_per_frame);
+    const std::size_t step = std::max<std::size_t>(1, f.points.size() / std::max<std::size_t>(1, candidates));
+    TrajectoryCursor trajectory(recent_poses_, truth.T_world_base);
     std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept;
-    for (const LidarPoint& p : f.points) {
-      const Pose3 T_world_lidar = pose_at(recent_poses_, f.stamp + p.dt, truth.T_world_base) * T_base_lidar_;
+    for (std::size_t k = 0; k < f.points.size(); k += step) {
+      const LidarPoint& p = f.points[k];
+      const Pose3 T_world_lidar = trajectory.at(f.stamp + p.dt) * T_base_lidar_;
       const Eigen::Vector3d w = T_world_lidar * Eigen::Vector3d(p.x, p.y, p.z);
       if (w.z() > config_.floor_height && w.z() < config_.top_height) kept.emplace_back(w, p.label);
     }
