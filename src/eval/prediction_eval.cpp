@@ -46,12 +46,12 @@ std::vector<PredictionWindow> cut_windows(const std::vector<formats::PedestrianT
 }
 
 PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windows,
-                                      const prediction::ConstantVelocityConfig& config,
+                                      const perception::ConstantVelocityConfig& config,
                                       const PredictionProtocol& protocol) {
   const int n_obs = protocol.observed_steps, n_pred = protocol.predicted_steps;
   const std::size_t length = static_cast<std::size_t>(n_obs + n_pred);
   if (n_obs < 2 || n_pred < 1) throw std::invalid_argument("protocol needs >= 2 observed and >= 1 predicted steps");
-  prediction::validate(config);
+  perception::validate(config);
   PredictionMetrics m;
   m.ekf_error_m.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.cv_error_m.assign(static_cast<std::size_t>(n_pred), 0.0);
@@ -63,7 +63,7 @@ PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windo
     if (w.t.size() != length || w.positions.size() != length)
       throw std::invalid_argument("prediction window of person " + std::to_string(w.person_id) +
                                   " does not have observed + predicted points");
-    prediction::ConstantVelocityEkf ekf(config, w.t[0], w.positions[0], R);
+    perception::ConstantVelocityEkf ekf(config, w.t[0], w.positions[0], R);
     for (int i = 1; i < n_obs; ++i) ekf.update(w.t[i], w.positions[i], R);
     const bool walking = ekf.velocity().norm() > kWalkingSpeed;
     m.walking_windows += walking ? 1 : 0;
@@ -72,7 +72,7 @@ PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windo
     for (int k = 0; k < n_pred; ++k) {
       const std::size_t i = static_cast<std::size_t>(n_obs + k);
       const std::size_t ks = static_cast<std::size_t>(k);
-      const prediction::PositionPrediction pred = ekf.predict(w.t[i]);
+      const perception::PositionPrediction pred = ekf.predict(w.t[i]);
       const Eigen::Vector2d e = w.positions[i] - pred.mean;
       m.ekf_error_m[ks] += e.norm();
       const double inside = e.dot(pred.covariance.ldlt().solve(e)) <= kChiSquare2Dof95 ? 1.0 : 0.0;
@@ -141,7 +141,7 @@ PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options) {
   j["people"] = tracks.size();
   nlohmann::json motion;
   JsonWriter writer{motion};
-  prediction::ConstantVelocityConfig config = options.motion;
+  perception::ConstantVelocityConfig config = options.motion;
   config.visit(writer);
   j["ekf_config"] = motion;
   j["ade_m"] = m.ekf_ade_m;

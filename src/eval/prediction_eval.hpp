@@ -18,7 +18,7 @@
 
 #include "core/time.hpp"
 #include "formats/pedestrian_trajectories.hpp"
-#include "prediction/constant_velocity_ekf.hpp"
+#include "perception/constant_velocity_ekf.hpp"
 
 namespace stepaside::eval {
 
@@ -65,14 +65,14 @@ struct PredictionMetrics {
 
 /// Runs both predictors on every window (each window needs observed + predicted points).
 PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windows,
-                                      const prediction::ConstantVelocityConfig& config,
+                                      const perception::ConstantVelocityConfig& config,
                                       const PredictionProtocol& protocol = {});
 
 struct PredictionEvalOptions {
   std::filesystem::path data;       ///< a pedestrian file (formats/pedestrian_trajectories.hpp)
   double seconds_per_frame = 0.04;  ///< 0.4 s per 10 frames: Hotel, Zara; ETH is 0.4 s per 6
   std::filesystem::path out_dir;
-  prediction::ConstantVelocityConfig motion;
+  perception::ConstantVelocityConfig motion;
   PredictionProtocol protocol;
 };
 

@@ -16,9 +16,15 @@
 #include <vector>
 
 #include "core/time.hpp"
-#include "prediction/constant_velocity_ekf.hpp"
+#include "perception/constant_velocity_ekf.hpp"
 
 namespace stepaside::prediction {
+
+// The filter is the perception tracker's (the paper's "lightweight EKF"); the Predictor keeps
+// one per track and speaks its types.
+using perception::ConstantVelocityConfig;
+using perception::ConstantVelocityEkf;
+using perception::PositionPrediction;
 
 using TrackId = std::int64_t;
 

@@ -54,7 +54,7 @@ TEST(PredictionEval, CutsEveryRunOfConsecutiveRows) {
 
 TEST(PredictionEval, BothPredictorsAreExactOnAStraightWalk) {
   const auto windows = cut_windows({straight_track(1, 0, 40)}, 10, 0.04);
-  const PredictionMetrics m = evaluate_prediction(windows, prediction::ConstantVelocityConfig{});
+  const PredictionMetrics m = evaluate_prediction(windows, perception::ConstantVelocityConfig{});
   EXPECT_EQ(m.windows, 21u);
   ASSERT_EQ(m.ekf_error_m.size(), 12u);
   EXPECT_LT(m.cv_ade_m, 1e-9);
@@ -68,7 +68,7 @@ TEST(PredictionEval, RejectsWindowsOfTheWrongLength) {
   PredictionWindow w;
   w.t = {0.0, 0.4};
   w.positions = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-  EXPECT_THROW(evaluate_prediction({w}, prediction::ConstantVelocityConfig{}), std::invalid_argument);
+  EXPECT_THROW(evaluate_prediction({w}, perception::ConstantVelocityConfig{}), std::invalid_argument);
 }
 
 TEST(PredictionEval, WritesPredictionJson) {
@@ -127,7 +127,7 @@ TEST(PredictionEval, RecordedPedestrians) {
   for (const RealFile& f : files) {
     const auto tracks = formats::read_pedestrian_tracks((root / f.file).string());
     const auto windows = cut_windows(tracks, detect_frame_step(tracks), f.seconds_per_frame);
-    const PredictionMetrics m = evaluate_prediction(windows, prediction::ConstantVelocityConfig{});
+    const PredictionMetrics m = evaluate_prediction(windows, perception::ConstantVelocityConfig{});
     EXPECT_GT(m.windows, 300u) << f.file;
     EXPECT_LE(m.ekf_ade_m, f.max_ratio_to_cv * m.cv_ade_m) << f.file;
     EXPECT_LE(m.ekf_fde_m, f.max_ratio_to_cv * m.cv_fde_m) << f.file;

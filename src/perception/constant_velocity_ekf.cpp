@@ -1,10 +1,10 @@
-#include "prediction/constant_velocity_ekf.hpp"
+#include "perception/constant_velocity_ekf.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
-namespace stepaside::prediction {
+namespace stepaside::perception {
 
 void validate(const ConstantVelocityConfig& c) {
   const auto finite_at_least = [](double value, double low) { return std::isfinite(value) && value >= low; };
@@ -69,4 +69,4 @@ PositionPrediction ConstantVelocityEkf::predict(Time t) const {
   return {t, x.head<2>(), P.topLeftCorner<2, 2>()};
 }
 
-}  // namespace stepaside::prediction
+}  // namespace stepaside::perception

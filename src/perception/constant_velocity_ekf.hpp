@@ -11,7 +11,7 @@
 
 #include "core/time.hpp"
 
-namespace stepaside::prediction {
+namespace stepaside::perception {
 
 struct ConstantVelocityConfig {
   // The acceleration noise has density Qc = q0 I + q_along v v^T + q_cross (|v|^2 I - v v^T)
@@ -84,4 +84,4 @@ class ConstantVelocityEkf {
   Covariance P_;
 };
 
-}  // namespace stepaside::prediction
+}  // namespace stepaside::perception

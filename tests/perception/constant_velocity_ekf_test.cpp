@@ -1,4 +1,4 @@
-#include "prediction/constant_velocity_ekf.hpp"
+#include "perception/constant_velocity_ekf.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "core/random.hpp"
 
-namespace stepaside::prediction {
+namespace stepaside::perception {
 namespace {
 
 Eigen::Vector2d normal2(Rng& rng, double sigma) { return {rng.normal(0.0, sigma), rng.normal(0.0, sigma)}; }
@@ -135,4 +135,4 @@ TEST(ConstantVelocityEkf, CalibratedOnDataFromItsOwnModel) {
 }
 
 }  // namespace
-}  // namespace stepaside::prediction
+}  // namespace stepaside::perception
