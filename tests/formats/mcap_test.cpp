@@ -1,0 +1,196 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "common/temp_dir.hpp"
+#include "formats/format_error.hpp"
+#include "formats/mcap_crc32.hpp"
+#include "formats/mcap_reader.hpp"
+#include "formats/mcap_writer.hpp"
+
+namespace stepaside::formats {
+namespace {
+
+using McapTest = testing::TempDirTest;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Seen {
+  std::string topic;
+  std::uint64_t log_time;
+  std::string data;
+  std::uint32_t sequence;
+};
+
+std::vector<Seen> read_all(const McapReader& r) {
+  std::vector<Seen> seen;
+  r.read_indexed([&](const McapMessageView& m) {
+    seen.push_back({m.channel.topic, m.log_time, std::string(m.data), m.sequence});
+  });
+  return seen;
+}
+
+// Two channels, messages spread over several small chunks, one of them out of time order.
+std::filesystem::path write_sample(const std::filesystem::path& path, McapWriterConfig config = {}) {
+  config.chunk_size = 200;
+  McapWriter w(path, config);
+  const auto s = w.add_schema("test/Blob", "jsonschema", R"({"type":"object"})");
+  const auto a = w.add_channel(s, "/a", "json", {{"k", "v"}});
+  const auto b = w.add_channel(s, "/b", "json");
+  for (int i = 0; i < 20; ++i) w.write(i % 3 == 0 ? b : a, 1000u * (i + 1), 1000u * (i + 1), "{\"i\":" + std::to_string(i) + "}");
+  w.write(a, 500, 500, "{\"late\":true}");
+  w.close();
+  return path;
+}
+
+TEST_F(McapTest, CrcMatchesTheIeeeCheckValue) {
+  EXPECT_EQ(crc32("123456789"), 0xCBF43926u);  // the standard CRC-32 check value
+  Crc32 c;                                     // incremental == one shot, across the 8-byte fold
+  c.update("1234");
+  c.update("56789");
+  EXPECT_EQ(c.value(), 0xCBF43926u);
+  EXPECT_EQ(crc32(""), 0u);
+}
+
+TEST_F(McapTest, RoundTripThroughTheIndexInTimeOrder) {
+  const McapReader r = McapReader::open(write_sample(dir_ / "a.mcap"));
+  ASSERT_TRUE(r.indexed());
+  EXPECT_EQ(r.library(), "stepaside");
+  EXPECT_GT(r.chunk_indexes().size(), 3u);
+  ASSERT_EQ(r.channels().size(), 2u);
+  EXPECT_EQ(r.channels().at(1).metadata.at("k"), "v");
+  ASSERT_EQ(r.schemas().size(), 1u);
+  EXPECT_EQ(r.schemas().at(1).name, "test/Blob");
+  ASSERT_TRUE(r.statistics());
+  EXPECT_EQ(r.statistics()->message_count, 21u);
+  EXPECT_EQ(r.statistics()->message_start_time, 500u);
+  EXPECT_EQ(r.statistics()->message_end_time, 20000u);
+  EXPECT_EQ(r.statistics()->channel_message_counts.at(2), 7u);
+  EXPECT_EQ(r.statistics()->chunk_count, r.chunk_indexes().size());
+  for (auto op : {McapOpcode::kSchema, McapOpcode::kChannel, McapOpcode::kStatistics, McapOpcode::kChunkIndex})
+    EXPECT_TRUE(r.summary_offsets().contains(static_cast<std::uint8_t>(op)));
+
+  const auto seen = read_all(r);
+  ASSERT_EQ(seen.size(), 21u);
+  EXPECT_EQ(seen.front().data, "{\"late\":true}");  // sorted by log time across chunks
+  for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_LE(seen[i - 1].log_time, seen[i].log_time);
+  EXPECT_EQ(seen[1].topic, "/b");
+  EXPECT_EQ(seen[1].data, "{\"i\":0}");
+  EXPECT_EQ(seen[2].sequence, 0u);  // per-channel sequence numbers
+  EXPECT_EQ(seen[3].sequence, 1u);
+}
+
+TEST_F(McapTest, LinearReadSeesTheSameMessagesInFileOrder) {
+  for (const std::string compression : {"zstd", ""}) {
+    McapWriterConfig config;
+    config.compression = compression;
+    McapReader r = McapReader::open(write_sample(dir_ / "b.mcap", config));
+    std::vector<std::string> data;
+    EXPECT_EQ(r.read_linear([&](const McapMessageView& m) { data.emplace_back(m.data); }), 21u);
+    ASSERT_EQ(data.size(), 21u);
+    EXPECT_EQ(data.front(), "{\"i\":0}");
+    EXPECT_EQ(data.back(), "{\"late\":true}");
+    EXPECT_EQ(read_all(r).size(), 21u) << compression;
+  }
+}
+
+TEST_F(McapTest, AnEmptyFileIsValidAndHasNoMessages) {
+  {
+    McapWriter w(dir_ / "e.mcap");
+    w.close();
+  }
+  McapReader r = McapReader::open(dir_ / "e.mcap");
+  EXPECT_FALSE(r.indexed());
+  EXPECT_EQ(r.read_linear([](const McapMessageView&) {}), 0u);
+  EXPECT_THROW(r.read_indexed([](const McapMessageView&) {}), FormatError);
+}
+
+TEST_F(McapTest, WriterRejectsMisuse) {
+  McapWriter w(dir_ / "m.mcap");
+  EXPECT_THROW(w.add_channel(7, "/x", "json"), std::invalid_argument);
+  EXPECT_THROW(w.write(3, 0, 0, "x"), std::invalid_argument);
+  w.close();
+  EXPECT_THROW(w.write(1, 0, 0, "x"), std::logic_error);
+  McapWriterConfig lz4;
+  lz4.compression = "lz4";
+  EXPECT_THROW(McapWriter(dir_ / "n.mcap", lz4), std::invalid_argument);
+}
+
+TEST_F(McapTest, FlippedBytesFailTheCrcs) {
+  const std::string good = slurp(write_sample(dir_ / "c.mcap"));
+  const McapReader probe(good, "probe");
+  const McapChunkIndex& ci = probe.chunk_indexes().front();
+  // Inside the first chunk's compressed records: the chunk CRC (or zstd itself) must object.
+  std::string bad_chunk = good;
+  bad_chunk[ci.chunk_start_offset + ci.chunk_length - 3] ^= 0x40;
+  const McapReader r1(bad_chunk, "bad_chunk.mcap");
+  EXPECT_THROW(read_all(r1), FormatError);
+  // With the chunk uncompressed, only the CRC can catch a flipped payload byte.
+  McapWriterConfig raw;
+  raw.compression = "";
+  std::string plain = slurp(write_sample(dir_ / "d.mcap", raw));
+  const McapChunkIndex ci2 = McapReader(plain, "p").chunk_indexes().front();
+  plain[ci2.chunk_start_offset + ci2.chunk_length - 2] ^= 0x01;
+  try {
+    read_all(McapReader(plain, "plain.mcap"));
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("CRC mismatch"), std::string::npos) << e.what();
+  }
+  McapReaderConfig no_crc;
+  no_crc.validate_crcs = false;
+  EXPECT_EQ(read_all(McapReader(plain, "plain.mcap", no_crc)).size(), 21u);
+  // In the data section before DataEnd: linear read checks the data section CRC.
+  McapReader r3(plain, "plain.mcap");
+  EXPECT_THROW(r3.read_linear([](const McapMessageView&) {}), FormatError);
+  // In the summary: caught when the file is opened.
+  std::string bad_summary = good;
+  bad_summary[bad_summary.size() - 8 - kMcapFooterRecordSize - 5] ^= 0x10;
+  EXPECT_THROW(McapReader(bad_summary, "bad_summary.mcap"), FormatError);
+}
+
+TEST_F(McapTest, TruncatedFilesGiveAClearErrorAtEveryLength) {
+  const std::string good = slurp(write_sample(dir_ / "t.mcap"));
+  for (std::size_t n = 0; n < good.size(); n += 7) {
+    const std::string cut = good.substr(0, n);
+    try {
+      McapReader r(cut, "cut.mcap");
+      r.read_linear([](const McapMessageView&) {});
+      // Only a cut inside the final magic-less tail can still read the whole data section.
+      EXPECT_GT(n, good.size() / 2) << "cut at " << n << " read without error";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("cut.mcap"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(McapTest, LyingSizesAreRefusedWithoutAllocating) {
+  McapWriterConfig raw;
+  raw.compression = "";
+  std::string f = slurp(write_sample(dir_ / "l.mcap", raw));
+  const McapChunkIndex ci = McapReader(f, "l").chunk_indexes().front();
+  // Chunk.uncompressed_size sits after opcode, length and two times.
+  const std::uint64_t huge = 1ull << 60;
+  std::memcpy(f.data() + ci.chunk_start_offset + 9 + 16, &huge, 8);
+  try {
+    read_all(McapReader(f, "lying.mcap"));
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the limit"), std::string::npos) << e.what();
+  }
+  // A record length beyond the end of the file.
+  std::string g = slurp(write_sample(dir_ / "g.mcap"));
+  std::memcpy(g.data() + 9, &huge, 8);  // the Header's length
+  EXPECT_THROW(McapReader(g, "g.mcap"), FormatError);
+  EXPECT_THROW(McapReader(std::string("not an mcap file at all"), "x"), FormatError);
+}
+
+}  // namespace
+}  // namespace stepaside::formats
