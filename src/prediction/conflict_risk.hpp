@@ -1,0 +1,133 @@
+#pragma once
+// Conflict risk (paper section IV-B, "upon detecting a potential conflict"; section IV-C, "once
+// the dynamic obstacle leaves the predefined safe zone"): for each tracked person, how close the
+// prediction comes to the robot within the horizon, when, and whether that is a risk.
+//
+// The robot's future is a time-stamped sequence of poses: one pose when it is idle (held for the
+// whole horizon), or its planned path with timing when it navigates (linear between samples,
+// held after the last). Each track is predicted by the Predictor at its horizon samples; between
+// two samples person and robot move linearly, so the closest approach of the means is found
+// exactly per interval, not only at the samples.
+//
+// The distance "with the prediction's uncertainty" is the centre distance minus the reach of the
+// person's k-sigma ellipse towards the robot, k sqrt(u^T Sigma u) with u the unit vector from
+// robot to person: that is the distance from the robot to the ellipse's supporting line, a lower
+// bound on the distance to the ellipse itself, so the test errs on the safe side.
+//
+// The risk flag of a track rises once the uncertain distance has stayed under the safety radius
+// for rise_time, and clears once it has stayed over safety_radius + clear_margin for clear_time,
+// so the robot does not flip between avoiding and resuming as the prediction wobbles. The
+// minimum starts at the present, so clearing also requires the person to have left the safety
+// zone: someone who stopped close to the robot keeps the flag up.
+//
+// Bad input is rejected with a status and leaves the state unchanged: a time earlier than the
+// last evaluation, a time or robot pose that is not finite, an empty robot future, robot poses
+// out of time order. Track ids the predictor does not know are skipped and counted.
+
+#include <Eigen/Core>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "core/pose.hpp"
+#include "core/time.hpp"
+#include "prediction/predictor.hpp"
+
+namespace stepaside::prediction {
+
+struct ConflictRiskConfig {
+  /// A new track starts at rest with a wide velocity spread, so its horizon says nothing yet
+  /// (a 3 s ellipse of metres); until the velocity's standard deviation (largest axis) falls
+  /// under this, only the person's present position is assessed. 0.15 m/s takes 5 frames at 10 Hz.
+  double max_velocity_sigma = 0.15;
+  /// Centre-to-centre distance of the safe zone: a Go1's 0.36 m circumscribed radius, a person's
+  /// 0.3 m, and 0.54 m of personal space (the near edge of Hall's 0.45-1.2 m personal zone).
+  double safety_radius = 1.2;
+  /// sqrt(5.991): the 95% ellipse of a 2D Gaussian, the level the predictor's coverage is tuned to.
+  double uncertainty_sigmas = 2.447;
+  /// Two LiDAR frames: one spurious prediction does not start an avoidance.
+  double rise_time = 0.1;
+  /// A second of predicted safety before the robot resumes its task.
+  double clear_time = 1.0;
+  /// The uncertain distance must exceed safety_radius by this much to count towards clearing.
+  double clear_margin = 0.3;
+
+  template <class V>
+  void visit(V& v) {
+    v("max_velocity_sigma", max_velocity_sigma,
+      "velocity standard deviation under which a track's horizon is trusted (else only its present), m/s");
+    v("safety_radius", safety_radius, "robot-person centre distance under which a conflict is predicted, m");
+    v("uncertainty_sigmas", uncertainty_sigmas,
+      "how many standard deviations of the prediction are taken off the distance (2.447 = 95% ellipse)");
+    v("rise_time", rise_time, "how long a predicted conflict must persist before the risk flag rises, s");
+    v("clear_time", clear_time, "how long the prediction must stay clear before the risk flag clears, s");
+    v("clear_margin", clear_margin, "extra distance beyond safety_radius the prediction must keep to clear, m");
+  }
+};
+
+/// One track's assessment at one evaluation.
+struct TrackConflict {
+  TrackId id = 0;
+  double min_distance = 0.0;  ///< m, predicted mean to robot over [t, t + horizon] (only t if untrusted)
+  double min_distance_with_uncertainty = 0.0;  ///< m, the same less the ellipse's reach (>= 0)
+  Time time_of_closest_approach = 0.0;         ///< s, absolute, of min_distance_with_uncertainty
+  double current_distance = 0.0;               ///< m, person (predicted to t) to the robot at t
+  bool horizon_trusted = false;                ///< velocity known well enough (max_velocity_sigma)
+  bool in_safety_zone = false;                 ///< current_distance < safety_radius
+  bool predicted_conflict = false;             ///< min_distance_with_uncertainty < safety_radius now
+  bool risk = false;                           ///< the hysteresis-filtered flag
+};
+
+enum class ConflictStatus {
+  kEvaluated,
+  kRejectedNotFinite,        ///< time or a robot pose not finite
+  kRejectedTimeBackwards,    ///< earlier than the last evaluation
+  kRejectedNoRobotPose,      ///< empty robot future
+  kRejectedRobotOutOfOrder,  ///< robot poses not in non-decreasing time order
+};
+const char* to_string(ConflictStatus status);
+
+struct ConflictAssessment {
+  ConflictStatus status = ConflictStatus::kEvaluated;
+  Time t = 0.0;
+  std::vector<TrackConflict> tracks;  ///< in the order of the ids given (unknown ids left out)
+  int unknown_tracks = 0;             ///< ids the predictor does not know
+  bool risk = false;                  ///< any track's flag
+};
+
+class ConflictRisk {
+ public:
+  /// Throws std::invalid_argument for a config that cannot work (a negative or non-finite field).
+  explicit ConflictRisk(const ConflictRiskConfig& config = {});
+
+  /// Assesses the listed tracks at t_now against the robot's future (see the file comment). The
+  /// state of tracks not listed is forgotten, so a track that reappears starts without risk.
+  /// A rejected call returns its status, no tracks and the risk flag as it was.
+  ConflictAssessment update(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
+                            std::span<const StampedPose> robot_future);
+
+  /// Whether any track's flag was up after the last accepted update.
+  bool risk() const;
+  const ConflictRiskConfig& config() const { return config_; }
+
+ private:
+  struct Hysteresis {
+    bool risk = false;
+    Time since = 0.0;     ///< when the condition that would flip the flag started
+    bool counting = false;
+  };
+
+  /// Advances one track's flag with this evaluation's conflict and clear conditions.
+  bool step(Hysteresis& h, Time t, bool conflict, bool clear) const;
+
+  ConflictRiskConfig config_;
+  std::unordered_map<TrackId, Hysteresis> state_;
+  Time last_t_ = 0.0;
+  bool has_last_t_ = false;
+};
+
+/// Robot position at t on a time-stamped pose sequence (non-empty, in time order): linear
+/// between samples, held before the first and after the last.
+Eigen::Vector2d robot_position_at(std::span<const StampedPose> robot_future, Time t);
+
+}  // namespace stepaside::prediction

@@ -1,0 +1,199 @@
+#include "prediction/conflict_risk.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "core/random.hpp"
+
+namespace stepaside::prediction {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr TrackId kId = 7;
+
+std::vector<StampedPose> idle_robot_at(double x, double y) {
+  return {StampedPose{0.0, Pose3::from_pose2(Pose2(x, y, 0.0))}};
+}
+
+// A person walking with constant velocity, measured at 10 Hz from t0 to t1.
+void walk(Predictor& predictor, const Eigen::Vector2d& start, const Eigen::Vector2d& velocity, double t0,
+          double t1) {
+  for (double t = t0; t <= t1 + 1e-9; t += 0.1) predictor.update(kId, t, start + (t - t0) * velocity);
+}
+
+TEST(ConflictRisk, HeadOnWalkerRaisesRiskAfterRiseTimeWithTheTimeOfClosestApproach) {
+  Predictor predictor;
+  // From 6 m ahead towards the idle robot at the origin at 1.2 m/s, observed for 1 s.
+  walk(predictor, {6.0, 0.0}, {-1.2, 0.0}, 0.0, 1.0);
+  ConflictRisk risk;
+  const std::vector<TrackId> ids = {kId};
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  const ConflictAssessment first = risk.update(1.0, predictor, ids, robot);
+  ASSERT_EQ(first.status, ConflictStatus::kEvaluated);
+  ASSERT_EQ(first.tracks.size(), 1u);
+  const TrackConflict& c = first.tracks[0];
+  EXPECT_NEAR(c.current_distance, 4.8, 0.1);
+  ASSERT_TRUE(c.horizon_trusted);
+  // In 3 s the mean comes to 1.2 m; with its 95% ellipse it reaches the robot.
+  EXPECT_NEAR(c.min_distance, 1.2, 0.1);
+  EXPECT_LT(c.min_distance_with_uncertainty, 0.2);
+  EXPECT_TRUE(c.predicted_conflict);
+  EXPECT_FALSE(c.in_safety_zone);
+  EXPECT_GT(c.time_of_closest_approach, 3.0);
+  EXPECT_LE(c.time_of_closest_approach, 4.0 + 1e-9);
+  EXPECT_FALSE(first.risk) << "one evaluation is shorter than rise_time";
+  predictor.update(kId, 1.1, Eigen::Vector2d(6.0 - 1.2 * 1.1, 0.0));
+  const ConflictAssessment second = risk.update(1.1, predictor, ids, robot);
+  EXPECT_TRUE(second.risk);
+  EXPECT_TRUE(risk.risk());
+}
+
+TEST(ConflictRisk, PersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
+  Predictor predictor;
+  ConflictRisk risk;
+  const std::vector<TrackId> ids = {kId};
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  // Walking along y = 3 m from x = -6 to 6 at 1.3 m/s: closest 3 m, the whole way assessed.
+  double min_uncertain = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 92; ++k) {
+    const double t = 0.1 * k;
+    predictor.update(kId, t, Eigen::Vector2d(-6.0 + 1.3 * t, 3.0));
+    const ConflictAssessment a = risk.update(t, predictor, ids, robot);
+    ASSERT_EQ(a.status, ConflictStatus::kEvaluated);
+    EXPECT_FALSE(a.risk) << "at t=" << t;
+    if (k >= 10) min_uncertain = std::min(min_uncertain, a.tracks[0].min_distance_with_uncertainty);
+  }
+  EXPECT_GT(min_uncertain, risk.config().safety_radius);
+  EXPECT_LT(min_uncertain, 3.0);  // the uncertainty was taken into account
+}
+
+TEST(ConflictRisk, DoesNotFlipFlopWhenThePredictionWobblesAtTheThreshold) {
+  // A person loitering 2.2 m away with 8 cm measurement noise: the noisy velocity estimate makes
+  // the predicted conflict come and go; the flag changes far less often.
+  Predictor predictor;
+  ConflictRisk risk;
+  Rng rng(11);
+  const std::vector<TrackId> ids = {kId};
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  int raw_changes = 0, flag_changes = 0;
+  bool raw = false, flag = false;
+  for (int k = 0; k < 300; ++k) {
+    const double t = 0.1 * k;
+    predictor.update(kId, t, Eigen::Vector2d(2.2 + 0.08 * rng.normal(), 0.08 * rng.normal()));
+    const ConflictAssessment a = risk.update(t, predictor, ids, robot);
+    ASSERT_EQ(a.tracks.size(), 1u);
+    if (k < 10) continue;  // the track's start (at rest, wide velocity spread) is a conflict
+    raw_changes += a.tracks[0].predicted_conflict != raw;
+    flag_changes += a.risk != flag;
+    raw = a.tracks[0].predicted_conflict;
+    flag = a.risk;
+  }
+  EXPECT_GE(raw_changes, 6) << "the scene must make the raw prediction wobble";
+  EXPECT_LE(flag_changes * 3, raw_changes);
+}
+
+TEST(ConflictRisk, ClearsOnlyAfterThePersonLeftTheSafetyZoneForClearTime) {
+  Predictor predictor;
+  ConflictRisk risk;
+  const std::vector<TrackId> ids = {kId};
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  // Stands 1.0 m from the robot for 5 s: inside the zone, the flag must stay up all along.
+  double t = 0.0;
+  for (; t < 5.0; t += 0.1) {
+    predictor.update(kId, t, Eigen::Vector2d(1.0, 0.0));
+    risk.update(t, predictor, ids, robot);
+    if (t > 0.15) {
+      EXPECT_TRUE(risk.risk()) << "at t=" << t;
+    }
+  }
+  // Then walks away along +x at 1.3 m/s: the flag clears, but only once the person is well out.
+  double cleared_at = -1.0, distance_at_clear = 0.0;
+  const double t_leave = t;
+  for (; t < t_leave + 6.0; t += 0.1) {
+    const Eigen::Vector2d p(1.0 + 1.3 * (t - t_leave), 0.0);
+    predictor.update(kId, t, p);
+    const ConflictAssessment a = risk.update(t, predictor, ids, robot);
+    if (!a.risk && cleared_at < 0.0) {
+      cleared_at = t;
+      distance_at_clear = p.norm();
+    }
+  }
+  ASSERT_GT(cleared_at, 0.0) << "never cleared";
+  EXPECT_GT(distance_at_clear, risk.config().safety_radius + risk.config().clear_margin);
+  EXPECT_GE(cleared_at - t_leave, risk.config().clear_time);
+}
+
+TEST(ConflictRisk, UsesTheRobotsPlannedPathWithItsTiming) {
+  Predictor predictor;
+  // A person standing 3 m ahead and 0.5 m to the left.
+  for (int k = 0; k <= 10; ++k) predictor.update(kId, 0.1 * k, Eigen::Vector2d(3.0, 0.5));
+  const std::vector<TrackId> ids = {kId};
+  ConflictRisk idle_risk;
+  const ConflictAssessment idle = idle_risk.update(1.0, predictor, ids, idle_robot_at(0.0, 0.0));
+  ASSERT_EQ(idle.tracks.size(), 1u);
+  EXPECT_FALSE(idle.tracks[0].predicted_conflict);
+  // The robot walks along +x at 5/3 m/s from t = 1 s: it passes the person at t = 2.8 s.
+  const std::vector<StampedPose> path = {StampedPose{1.0, Pose3::from_pose2(Pose2(0.0, 0.0, 0.0))},
+                                         StampedPose{4.0, Pose3::from_pose2(Pose2(5.0, 0.0, 0.0))}};
+  ConflictRisk moving_risk;
+  const ConflictAssessment moving = moving_risk.update(1.0, predictor, ids, path);
+  ASSERT_EQ(moving.tracks.size(), 1u);
+  EXPECT_TRUE(moving.tracks[0].predicted_conflict);
+  EXPECT_NEAR(moving.tracks[0].min_distance, 0.5, 0.05);
+  EXPECT_GT(moving.tracks[0].time_of_closest_approach, 1.5);
+  EXPECT_LE(moving.tracks[0].time_of_closest_approach, 2.8 + 1e-9);
+}
+
+TEST(ConflictRisk, RobotPositionIsInterpolatedAndHeld) {
+  const std::vector<StampedPose> path = {StampedPose{1.0, Pose3::from_pose2(Pose2(0.0, 0.0, 0.0))},
+                                         StampedPose{2.0, Pose3::from_pose2(Pose2(2.0, 1.0, 0.0))}};
+  EXPECT_TRUE(robot_position_at(path, 0.0).isApprox(Eigen::Vector2d(0.0, 0.0)));
+  EXPECT_TRUE(robot_position_at(path, 1.5).isApprox(Eigen::Vector2d(1.0, 0.5)));
+  EXPECT_TRUE(robot_position_at(path, 9.0).isApprox(Eigen::Vector2d(2.0, 1.0)));
+}
+
+TEST(ConflictRisk, RejectsBadInputAndKeepsItsState) {
+  Predictor predictor;
+  walk(predictor, {3.0, 0.0}, {-1.0, 0.0}, 0.0, 1.0);
+  ConflictRisk risk;
+  const std::vector<TrackId> ids = {kId, 99};
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  risk.update(1.0, predictor, ids, robot);
+  const ConflictAssessment up = risk.update(1.1, predictor, ids, robot);
+  ASSERT_TRUE(up.risk);
+  EXPECT_EQ(up.unknown_tracks, 1);
+  EXPECT_EQ(up.tracks.size(), 1u);
+
+  EXPECT_EQ(risk.update(kNaN, predictor, ids, robot).status, ConflictStatus::kRejectedNotFinite);
+  EXPECT_EQ(risk.update(1.0, predictor, ids, robot).status, ConflictStatus::kRejectedTimeBackwards);
+  EXPECT_EQ(risk.update(1.2, predictor, ids, {}).status, ConflictStatus::kRejectedNoRobotPose);
+  const std::vector<StampedPose> nan_robot = idle_robot_at(kNaN, 0.0);
+  EXPECT_EQ(risk.update(1.2, predictor, ids, nan_robot).status, ConflictStatus::kRejectedNotFinite);
+  const std::vector<StampedPose> backwards = {robot[0], StampedPose{-1.0, robot[0].pose}};
+  const ConflictAssessment rejected = risk.update(1.2, predictor, ids, backwards);
+  EXPECT_EQ(rejected.status, ConflictStatus::kRejectedRobotOutOfOrder);
+  EXPECT_TRUE(rejected.risk) << "a rejected call reports the flag as it was";
+  EXPECT_TRUE(rejected.tracks.empty());
+  EXPECT_TRUE(risk.risk());
+  EXPECT_STRNE(to_string(rejected.status), "unknown");
+
+  // A track no longer listed is forgotten.
+  EXPECT_FALSE(risk.update(1.2, predictor, std::vector<TrackId>{}, robot).risk);
+  EXPECT_FALSE(risk.risk());
+}
+
+TEST(ConflictRisk, RejectsAConfigThatCannotWork) {
+  ConflictRiskConfig config;
+  config.safety_radius = -1.0;
+  EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
+  config = {};
+  config.clear_time = kNaN;
+  EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepaside::prediction
