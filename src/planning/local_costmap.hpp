@@ -1,0 +1,97 @@
+#pragma once
+// The fused local map of the avoidance stage (paper section IV-B and Fig. 4): a robot-centred
+// grid holding the static obstacles (the known map, and the perception map's static points in
+// the robot's height band) and every tracked person's footprint dilated along their predicted
+// motion ("Volume x Velocity"), with the exact Euclidean distance d(x) to the nearest of them
+// that equations 7 and 8 use.
+//
+// The grid is axis-aligned in the map frame (the robot is treated as a disc, so its heading
+// does not matter) and its origin is snapped to a multiple of the resolution, so a cell keeps
+// its place in the world as the robot moves and static obstacles do not shimmer by half a cell.
+//
+// A person is a disc of person_radius swept from their position along velocity * sweep_time:
+// a capsule whose length grows with speed, so a fast walker blocks a longer stretch ahead of
+// them and a standing person only their own footprint.
+//
+// Bad input never throws: points or people that are not finite are skipped and counted; a
+// robot position that is not finite leaves the map as it was and says so.
+
+#include <Eigen/Core>
+#include <span>
+
+#include "core/occupancy_grid.hpp"
+#include "prediction/predicted_person.hpp"
+
+namespace stepaside::planning {
+
+struct LocalCostmapConfig {
+  double size = 10.0;        ///< m, edge of the square grid
+  double resolution = 0.05;  ///< m
+  /// The band of heights (map frame, ground at z = 0) in which a static point can touch the
+  /// robot: above the ground returns, up to the top of a standing Go1 with its MID360 (~0.5 m)
+  /// plus a margin. Table tops and ceilings above it do not block the robot.
+  double min_obstacle_height = 0.1;
+  double max_obstacle_height = 0.6;
+  /// Known-map cells of unknown occupancy (map_server's -1) count as obstacles when true: they
+  /// are usually outside the building, and nothing has shown them free.
+  bool unknown_is_obstacle = true;
+  /// CrowdNav's human radius.
+  double person_radius = 0.3;
+  /// How far ahead a person's footprint is swept: a 1.3 m/s walker blocks 3.25 m ahead of them,
+  /// about the distance they cover before the robot could finish a side step.
+  double sweep_time = 2.5;
+
+  template <class V>
+  void visit(V& v) {
+    v("size", size, "edge of the square robot-centred grid, m");
+    v("resolution", resolution, "cell edge, m");
+    v("min_obstacle_height", min_obstacle_height, "lowest static point that blocks the robot (map z), m");
+    v("max_obstacle_height", max_obstacle_height, "highest static point that blocks the robot (map z), m");
+    v("unknown_is_obstacle", unknown_is_obstacle, "known-map cells of unknown occupancy block the robot");
+    v("person_radius", person_radius, "radius of a person's footprint, m");
+    v("sweep_time", sweep_time, "a person's footprint is swept along velocity * sweep_time, s");
+  }
+};
+
+/// What one update used and skipped.
+struct CostmapFusion {
+  bool accepted = true;  ///< false: robot position not finite (or beyond 1e6 m), the map was left as it was
+  int static_points_used = 0;     ///< marked on the grid
+  int static_points_out_of_band = 0;
+  int static_points_outside = 0;  ///< beyond the grid
+  int static_points_not_finite = 0;
+  int people_swept = 0;
+  int people_not_finite = 0;
+};
+
+class LocalCostmap {
+ public:
+  /// Throws std::invalid_argument for a config that cannot work (size or resolution <= 0, a
+  /// grid of more than 4096 cells a side, negative radius or sweep time, an empty height band).
+  explicit LocalCostmap(const LocalCostmapConfig& config = {});
+
+  /// Rebuilds the grid around the robot from the known map (may be null), static obstacle
+  /// points (map frame) and people, then its distance field.
+  CostmapFusion update(const Eigen::Vector2d& robot_position, const OccupancyGrid* known_map,
+                       std::span<const Eigen::Vector3d> static_points,
+                       std::span<const prediction::PredictedPerson> people);
+
+  /// The fused obstacles: kOccupied or kFree. Empty before the first update.
+  const OccupancyGrid& grid() const { return field_.grid(); }
+  /// d(x): distance from each cell centre to the nearest obstacle cell centre (+inf if none).
+  const DistanceField& distance_field() const { return field_; }
+  /// The robot position of the last accepted update.
+  const Eigen::Vector2d& robot_position() const { return robot_position_; }
+  const LocalCostmapConfig& config() const { return config_; }
+
+ private:
+  /// Marks the cells whose centres lie within radius of the segment a-b.
+  static void mark_capsule(OccupancyGrid& grid, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius);
+
+  LocalCostmapConfig config_;
+  int cells_per_side_;
+  Eigen::Vector2d robot_position_ = Eigen::Vector2d::Zero();
+  DistanceField field_;
+};
+
+}  // namespace stepaside::planning
