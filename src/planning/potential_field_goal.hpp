@@ -1,0 +1,76 @@
+#pragma once
+// Where the attractive term of the potential field pulls (x_g of equation 6) during a conflict
+// warning. The paper sets "the goal point based on the predicted dynamic objects"; the rule here
+// (docs/avoidance.md has the reasoning):
+//
+// For each oncoming person (moving faster than min_speed, and the robot ahead of them rather
+// than behind), the robot's offset from the person's path line is split into a lateral part
+// (across the path) and an along part. The person's goal offset is
+//   - beside: a lateral shift that brings the robot goal_clearance from the path line, to the
+//     side it is already on (the robot's own right when it is within side_tie of the line, the
+//     keep-right convention, so a person who also keeps right moves away from it), plus
+//   - behind: retreat_distance further along the person's direction of motion.
+// A standing or slow person pushes straight away from themselves to goal_clearance.
+// People are weighted by 1 / (1 + distance) and their offsets averaged, so the nearest dominates.
+//
+// The goal must be reachable: inside the map, clear of obstacles, with a clear straight path
+// (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
+// side), then a pure retreat of blocked_retreat_distance along the people's mean direction (a
+// corridor too narrow to step aside), and if nothing is reachable the robot's own position, so
+// that the repulsive field alone shapes the choice.
+
+#include <Eigen/Core>
+#include <functional>
+#include <span>
+
+#include "prediction/predicted_person.hpp"
+
+namespace stepaside::planning {
+
+struct AvoidanceGoalConfig {
+  /// Distance from a person's path line the goal keeps: the conflict safety radius (1.2 m)
+  /// plus a margin for the person's drift.
+  double goal_clearance = 1.5;
+  /// How far the goal also steps back along the person's direction (moving away as they come).
+  double retreat_distance = 0.5;
+  /// The retreat when no side step is reachable: far enough that the person's swept footprint
+  /// (3.25 m at 1.3 m/s) does not reach the robot for another second.
+  double blocked_retreat_distance = 2.0;
+  /// People slower than this have no oncoming path; they push straight away.
+  double min_speed = 0.2;
+  /// Within this of a person's path line the robot counts as on it and steps to its right.
+  double side_tie = 0.1;
+
+  template <class V>
+  void visit(V& v) {
+    v("goal_clearance", goal_clearance, "distance from a person's predicted path the goal keeps, m");
+    v("retreat_distance", retreat_distance, "extra step back along the person's motion, m");
+    v("blocked_retreat_distance", blocked_retreat_distance,
+      "retreat along the people's motion when no side step is reachable, m");
+    v("min_speed", min_speed, "people slower than this push straight away instead, m/s");
+    v("side_tie", side_tie, "within this of a person's path the robot steps to its own right, m");
+  }
+};
+
+enum class GoalRule {
+  kNoPeople,     ///< nobody oncoming or near: x_g at the robot
+  kBeside,       ///< the side step (and step back) of the rule
+  kMirrorSide,   ///< the preferred side was unreachable: the other side
+  kRetreat,      ///< no side reachable: straight back along the people's motion
+  kUnreachable,  ///< nothing reachable: x_g at the robot
+  kGiven,        ///< given by the caller (a navigation target, a fallback point)
+};
+const char* to_string(GoalRule rule);
+
+struct AvoidanceGoal {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< x_g, m, map frame
+  GoalRule rule = GoalRule::kNoPeople;
+};
+
+/// Places x_g by the rule of the file comment. `reachable(x)` says whether the robot can go
+/// straight from robot to x. People that are not finite are ignored.
+AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
+                                   const AvoidanceGoalConfig& config,
+                                   const std::function<bool(const Eigen::Vector2d&)>& reachable);
+
+}  // namespace stepaside::planning

@@ -1,0 +1,131 @@
+#include "planning/potential_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "planning/test_maps.hpp"
+
+namespace stepaside::planning {
+namespace {
+
+using prediction::PredictedPerson;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+TEST(PotentialField, FollowsEquationsFiveToSeven) {
+  PotentialField field;
+  // Equation 7 with beta = 50, d0 = 1.5.
+  EXPECT_NEAR(field.repulsive(0.5), 0.5 * 50.0 * std::pow(1.0 / 0.5 - 1.0 / 1.5, 2), 1e-9);
+  EXPECT_EQ(field.repulsive(1.6), 0.0);
+  EXPECT_TRUE(std::isinf(field.repulsive(0.0)));
+  // The infeasible iso-line sits just outside the Go1's 0.36 m radius.
+  EXPECT_NEAR(field.repulsive(field.min_clearance()), 90.0, 1e-6);
+  EXPECT_GT(field.min_clearance(), 0.36);
+  EXPECT_LT(field.min_clearance(), 0.42);
+
+  // A wall at x >= 2 and the goal given at (-1, 1): U = U_att + U_rep on each cell (equation 5).
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, 2.0, -10.0, 10.0, 10.0);
+  LocalCostmap costmap;
+  costmap.update({0.0, 0.0}, &known, {}, {});
+  field.compute(costmap, Eigen::Vector2d(-1.0, 1.0));
+  EXPECT_EQ(field.goal().rule, GoalRule::kGiven);
+  const Eigen::Vector2d x(1.025, 0.025);  // a cell centre ~1 m from the wall
+  const double d = costmap.distance_field().distance(x);
+  EXPECT_NEAR(field.value(x), 0.5 * 1.0 * (x - Eigen::Vector2d(-1.0, 1.0)).squaredNorm() + field.repulsive(d), 1e-3);
+  EXPECT_NEAR(field.attractive({-1.0, 1.0}), 0.0, 1e-12);
+  EXPECT_TRUE(field.feasible({1.0, 0.0}));
+  EXPECT_FALSE(field.feasible({1.7, 0.0})) << "0.3 m from the wall";
+  EXPECT_FALSE(field.feasible({2.5, 0.0})) << "in the wall";
+  EXPECT_FALSE(field.feasible({50.0, 0.0})) << "outside the grid";
+  EXPECT_FALSE(field.feasible({kNaN, 0.0}));
+  EXPECT_THROW(field.compute(costmap, Eigen::Vector2d(kNaN, 0.0)), std::invalid_argument);
+}
+
+TEST(PotentialField, PathsMayLeaveAFootprintThatReachedTheRobotButNotCrossOne) {
+  LocalCostmap costmap;
+  // A person standing 0.2 m from the robot, another 2 m to its left.
+  const std::vector<PredictedPerson> people = {{1, {0.2, 0.0}, {0.0, 0.0}}, {2, {0.0, 2.0}, {0.0, 0.0}}};
+  costmap.update({0.0, 0.0}, nullptr, {}, people);
+  PotentialField field;
+  field.compute(costmap, Eigen::Vector2d(0.0, 0.0));
+  ASSERT_FALSE(field.feasible({0.0, 0.0}));
+  EXPECT_TRUE(field.path_feasible({0.0, 0.0}, {-1.5, 0.0})) << "stepping out, away from person 1";
+  EXPECT_FALSE(field.path_feasible({0.0, 0.0}, {1.5, 0.0})) << "through person 1";
+  ASSERT_TRUE(field.feasible({-0.5, 1.0}));
+  EXPECT_FALSE(field.path_feasible({-0.5, 1.0}, {0.5, 3.0})) << "from a feasible cell through person 2";
+  EXPECT_TRUE(field.path_feasible({-0.5, 1.0}, {-1.5, 3.0})) << "past person 2";
+  EXPECT_FALSE(field.path_feasible({-1.0, 0.0}, {kNaN, 0.0}));
+}
+
+class GoalRuleTest : public ::testing::Test {
+ protected:
+  AvoidanceGoal place(const std::vector<PredictedPerson>& people, const OccupancyGrid* known = nullptr) {
+    costmap_.update({0.0, 0.0}, known, {}, people);
+    field_.compute(costmap_, people);
+    return field_.goal();
+  }
+  LocalCostmap costmap_;
+  PotentialField field_;
+};
+
+TEST_F(GoalRuleTest, HeadOnStepsToTheRobotsRightAndBack) {
+  const AvoidanceGoal goal = place({{1, {5.0, 0.0}, {-1.3, 0.0}}});
+  EXPECT_EQ(goal.rule, GoalRule::kBeside);
+  EXPECT_NEAR(goal.position.y(), -1.5, 1e-9);  // the robot's right, facing the person
+  EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // and back along the person's motion
+  EXPECT_NEAR(field_.attractive(goal.position), 0.0, 1e-12);
+}
+
+TEST_F(GoalRuleTest, StaysOnTheSideTheRobotIsAlreadyOn) {
+  const AvoidanceGoal goal = place({{1, {5.0, -0.6}, {-1.3, 0.0}}});
+  EXPECT_EQ(goal.rule, GoalRule::kBeside);
+  EXPECT_NEAR(goal.position.y(), -0.6 + 1.5, 1e-9);  // left of the path it is already left of
+}
+
+TEST_F(GoalRuleTest, AWallOnTheRightSendsTheGoalLeft) {
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, -10.0, -10.0, 10.0, -1.0);
+  const AvoidanceGoal goal = place({{1, {5.0, 0.0}, {-1.3, 0.0}}}, &known);
+  EXPECT_EQ(goal.rule, GoalRule::kMirrorSide);
+  EXPECT_GT(goal.position.y(), 1.0);
+}
+
+TEST_F(GoalRuleTest, ANarrowCorridorRetreatsAlongIt) {
+  // Walls 0.8 m either side of the robot: no room to step aside.
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, -10.0, -10.0, 10.0, -0.8);
+  test::fill(known, -10.0, 0.8, 10.0, 10.0);
+  const AvoidanceGoal goal = place({{1, {5.0, 0.0}, {-1.3, 0.0}}}, &known);
+  EXPECT_EQ(goal.rule, GoalRule::kRetreat);
+  EXPECT_NEAR(goal.position.x(), -2.0, 1e-9);
+  EXPECT_NEAR(goal.position.y(), 0.0, 1e-9);
+}
+
+TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
+  const AvoidanceGoal away = place({{1, {0.5, 0.0}, {0.0, 0.0}}});
+  EXPECT_EQ(away.rule, GoalRule::kBeside);
+  EXPECT_NEAR(away.position.x(), -1.0, 1e-9);  // to 1.5 m from the standing person
+  const AvoidanceGoal none = place({{1, {3.0, 0.0}, {1.3, 0.0}}, {2, {kNaN, 0.0}, {0.0, 0.0}}});
+  EXPECT_EQ(none.rule, GoalRule::kNoPeople);
+  EXPECT_EQ(none.position, Eigen::Vector2d(0.0, 0.0));
+  EXPECT_STRNE(to_string(none.rule), "unknown");
+}
+
+TEST(PotentialField, RejectsAConfigThatCannotWork) {
+  PotentialFieldConfig config;
+  config.d0 = 0.0;
+  EXPECT_THROW(PotentialField{config}, std::invalid_argument);
+  config = {};
+  config.alpha = -1.0;
+  EXPECT_THROW(PotentialField{config}, std::invalid_argument);
+  config = {};
+  config.goal.goal_clearance = kNaN;
+  EXPECT_THROW(PotentialField{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepaside::planning
