@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "eval/progress.hpp"
+#include "eval/run_metrics.hpp"
 #include "eval/run_report.hpp"
 #include "formats/sensor_log.hpp"
 #include "sim/simulator.hpp"
@@ -54,15 +55,41 @@ nlohmann::json recording_meta(const sim::Scenario& sc, const sim::Simulator& sim
                    {"accel_range", sc.imu.accel_range}}}};
 }
 
+TraceSample trace_sample(const sim::GroundTruth& truth, const std::vector<double>& clearances) {
+  TraceSample s{truth.t, truth.base, {}};
+  s.people.reserve(truth.people.size());
+  for (std::size_t i = 0; i < truth.people.size(); ++i) {
+    const sim::PersonState& p = truth.people[i];
+    s.people.push_back({p.id, p.position, p.velocity.norm(), p.present,
+                        p.present && !p.arrived && p.path_length > 0.0,
+                        i < clearances.size() ? clearances[i] : std::numeric_limits<double>::infinity()});
+  }
+  return s;
+}
+
+std::vector<PersonOutcome> outcomes(const std::vector<sim::PersonState>& people) {
+  std::vector<PersonOutcome> out;
+  for (const sim::PersonState& p : people)
+    out.push_back({p.id, p.arrived ? std::optional<Time>(p.arrival_time) : std::nullopt});
+  return out;
+}
+
 struct CounterfactualPeople {
   std::vector<sim::PersonState> final_states;
+  std::vector<TraceSample> trace;
 };
 
 // The same scenario and seed with the robot removed; people RNG streams do not depend on it.
 CounterfactualPeople run_counterfactual(const sim::Scenario& sc) {
   sim::Simulator sim(sc, {.robot_present = false, .sensors = false});
-  while (!sim.done()) sim.advance({});
-  return {sim.truth().people};
+  CounterfactualPeople cf;
+  cf.trace.push_back(trace_sample(sim.truth(), {}));
+  while (!sim.done()) {
+    sim.advance({});
+    cf.trace.push_back(trace_sample(sim.truth(), {}));
+  }
+  cf.final_states = sim.truth().people;
+  return cf;
 }
 
 }  // namespace
@@ -81,11 +108,16 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   start.truth = sim.truth();
   start.time = sim.time();
   report.add(start, sim.person_clearances());
+  RunTraces traces;
+  traces.task = sc.robot.task;
+  traces.run.push_back(trace_sample(start.truth, sim.person_clearances()));
   Command cmd;
   while (!sim.done()) {
     const sim::SensorData& data = sim.advance(cmd);
     cmd = controller->step(data);
     report.add(data, sim.person_clearances());
+    traces.run.push_back(trace_sample(data.truth, sim.person_clearances()));
+    if (options.on_period) options.on_period(sim, data);
     if (recorder) {
       for (const auto& f : data.lidar_frames) recorder->write(f);
       for (const auto& s : data.imu) recorder->write(s);
@@ -124,6 +156,11 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
                           {"person_id", c.person_id},
                           {"where", {c.where.x(), c.where.y()}}});
 
+  traces.collisions = sim.collisions().size();
+  traces.run_outcomes = outcomes(final_people);
+  traces.counterfactual = cf.trace;
+  traces.counterfactual_outcomes = outcomes(cf.final_states);
+
   RunResult result;
   result.real_time_factor = result_real_time_factor;
   result.summary = {{"scenario", sc.name},
@@ -134,7 +171,8 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
                     {"collisions", collisions.size()},
                     {"collision_events", collisions},
                     {"min_person_clearance_m", number_or_null(sim.min_person_clearance())},
-                    {"people", people}};
+                    {"people", people},
+                    {"metrics", compute_metrics(traces)}};
   std::filesystem::create_directories(options.out_dir);
   result.summary_path = options.out_dir / "summary.json";
   std::ofstream(result.summary_path) << result.summary.dump(2) << "\n";

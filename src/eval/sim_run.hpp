@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,10 @@
 
 #include "sim/controller.hpp"
 #include "sim/scenario.hpp"
+
+namespace stepaside::sim {
+class Simulator;
+}
 
 namespace stepaside::eval {
 
@@ -26,6 +31,8 @@ struct RunOptions {
   std::optional<std::filesystem::path> record_dir; ///< also write the sensor stream here
   bool counterfactual = true;                      ///< also run without the robot
   bool progress = true;                            ///< progress bar on stderr
+  /// Called after every control period of the closed-loop run (e.g. to log it as MCAP).
+  std::function<void(const sim::Simulator&, const sim::SensorData&)> on_period;
 };
 
 struct RunResult {
