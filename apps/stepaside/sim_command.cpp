@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "eval/run_mcap.hpp"
 #include "eval/sim_run.hpp"
 #include "sim/scenario.hpp"
 
@@ -21,6 +22,7 @@ struct SimArgs {
   std::optional<std::string> controller;
   std::optional<std::filesystem::path> record;
   bool no_counterfactual = false;
+  bool no_mcap = false;
   bool quiet = false;
 };
 
@@ -34,7 +36,13 @@ void run_sim(const SimArgs& args) {
   options.record_dir = args.record;
   options.counterfactual = !args.no_counterfactual;
   options.progress = !args.quiet;
+  std::optional<eval::RunMcapWriter> mcap;
+  if (!args.no_mcap) {
+    mcap.emplace(args.out / "run.mcap");
+    options.on_period = [&mcap](const sim::Simulator& s, const sim::SensorData& d) { mcap->add(s, d); };
+  }
   const eval::RunResult r = eval::run_scenario(sc, options);
+  if (mcap) mcap->close();
   const auto& s = r.summary;
   fmt::print("scenario {} (seed {}, controller {}, {:.1f} s simulated at {:.1f}x real time)\n", sc.name, sc.seed,
              s["controller"].get<std::string>(), sc.duration, r.real_time_factor);
@@ -42,6 +50,7 @@ void run_sim(const SimArgs& args) {
              s["min_person_clearance_m"].is_null() ? std::string("no person met")
                                                    : fmt::format("{:.2f} m", s["min_person_clearance_m"].get<double>()));
   if (args.record) fmt::print("  sensor recording: {}\n", args.record->string());
+  if (mcap) fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
   fmt::print("  summary: {}\n", r.summary_path.string());
   fmt::print("report: {}\n", std::filesystem::absolute(r.report_path).string());
 }
@@ -64,6 +73,7 @@ void add_sim_command(CLI::App& app) {
                   "directory (docs/recording.md)");
   sim->add_flag("--no-counterfactual", args->no_counterfactual,
                 "Skip the run without the robot (people's extra travel time is then not reported)");
+  sim->add_flag("--no-mcap", args->no_mcap, "Do not write run.mcap (the run as MCAP for Foxglove, docs/mcap.md)");
   sim->add_flag("-q,--quiet", args->quiet, "No progress bar");
   sim->callback([args] { run_sim(*args); });
 }
