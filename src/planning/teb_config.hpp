@@ -1,0 +1,182 @@
+#pragma once
+// Configuration of the TimedElasticBand. Names and defaults follow teb_local_planner
+// (teb_config.h, ../shared/reference/planning.md section 1.2) where they apply; the values
+// changed for a Go1 say why. Weights are the diagonal of the information matrix, as in TEB: a
+// residual e with weight w costs w e^2.
+
+#include <string>
+
+namespace stepaside::planning {
+
+struct TebConfig {
+  /// "omnidirectional": the quadruped model, body-frame vx, vy and wz each bounded, walking
+  /// backward or sideways costs nothing extra (the paper's relaxed front-back constraint,
+  /// section IV-C). "differential": TEB's standard model, vy = 0 through the non-holonomic term
+  /// and backward motion penalised by the forward-drive term, for comparison.
+  std::string kinematics = "omnidirectional";
+
+  // Band. TEB: dt_ref 0.3 s, hysteresis 0.1 s. A Go1 walks 1 m/s, three times TEB's default
+  // speed, so a finer step keeps poses (and obstacle checks) about 0.2 m apart.
+  double dt_ref = 0.2;
+  double dt_hysteresis = 0.07;
+  int min_samples = 3;
+  int max_samples = 100;  ///< TEB 500; more than 100 poses would not fit a 5 ms cycle
+  int no_inner_iterations = 5;
+  int no_outer_iterations = 4;
+  /// Levenberg-Marquardt's first trust region. Ceres' default (1e4, nearly Gauss-Newton) jumps
+  /// across the hinges of the bounds and had every step of a cycle rejected; g2o, which TEB
+  /// uses, starts with a damping scaled to the problem instead.
+  double initial_trust_region_radius = 1.0;
+  /// Smallest damping Levenberg-Marquardt puts on a parameter. Ceres scales its damping by each
+  /// parameter's own curvature (1e-6 at least), and a heading or time step that no active term
+  /// touches (every bound inside its hinge) then gets almost none: the step swings it by
+  /// radians, lands across a dozen hinges and is rejected, and the band stalls.
+  double min_lm_diagonal = 0.1;
+  /// A new goal farther than this from the band's end discards the warm start (TEB's
+  /// force_reinit_new_goal_dist).
+  double force_reinit_new_goal_dist = 1.0;
+
+  // Limits. TEB's 0.4 / 0.2 m/s and 0.3 rad/s suit a slow wheeled base. These are about two
+  // thirds of the simulated Go1's (sim::BaseLimits) so the lagged base can track the band.
+  double max_vel_x = 1.0;            ///< m/s forward
+  double max_vel_x_backwards = 0.8;  ///< m/s backward (positive)
+  double max_vel_y = 0.5;            ///< m/s sideways; unused by the differential model
+  double max_vel_theta = 1.5;        ///< rad/s
+  double acc_lim_x = 1.0;            ///< m/s^2 (TEB 0.5)
+  double acc_lim_y = 0.8;            ///< m/s^2
+  double acc_lim_theta = 2.0;        ///< rad/s^2 (TEB 0.5)
+  double penalty_epsilon = 0.05;     ///< safety margin inside every bound (TEB)
+
+  // Static obstacles, with the robot as a point. TEB 0.5 m; here the Go1's circumscribed radius
+  // (0.36 m) plus half a 0.05 m map cell (the field measures to cell centres) and 1.5 cm.
+  double min_obstacle_dist = 0.4;
+  double inflation_dist = 0.6;  ///< TEB
+
+  // People (TEB's dynamic obstacles, at each pose's own time stamp along the band).
+  /// Robot centre to person centre: the Go1's 0.36 m plus a 0.25 m body and 0.09 m of margin.
+  double min_person_dist = 0.7;
+  /// Below this the band pays a little (TEB dynamic_obstacle_inflation_dist 0.6 m, measured from
+  /// the obstacle's surface there; 1.2 m from the centre is a personal-space margin).
+  double person_inflation_dist = 1.2;
+  /// The prediction's uncertainty widens a person by this many standard deviations along the
+  /// line to the pose.
+  double person_uncertainty_sigmas = 1.0;
+  /// Pose-person pairs farther apart than this when the problem is built get no term (they
+  /// cannot come into range within one outer iteration's few steps).
+  double person_cutoff_dist = 4.0;
+
+  // Global path.
+  /// Via-points every this many metres along the given path (TEB global_plan_viapoint_sep,
+  /// which is off by default there; here a path is only given when there is one to follow).
+  double viapoint_separation = 1.0;
+
+  // Weights (TEB defaults).
+  double weight_max_vel_x = 2.0;
+  double weight_max_vel_y = 2.0;
+  double weight_max_vel_theta = 1.0;
+  double weight_acc_lim_x = 1.0;
+  double weight_acc_lim_y = 1.0;
+  double weight_acc_lim_theta = 1.0;
+  double weight_kinematics_nh = 1000.0;
+  double weight_kinematics_forward_drive = 1.0;
+  double weight_optimaltime = 1.0;
+  double weight_obstacle = 50.0;
+  double weight_inflation = 0.1;
+  double weight_dynamic_obstacle = 50.0;
+  double weight_dynamic_obstacle_inflation = 0.1;
+  double weight_viapoint = 1.0;
+  /// Obstacle weights are multiplied by this after every outer iteration (TEB).
+  double weight_adapt_factor = 2.0;
+
+  // Control.
+  /// The command holds for this long (one LiDAR frame): its change from the measured velocity
+  /// is limited to what the acceleration limits allow in that time.
+  double control_period = 0.1;
+  /// The goal counts as reached within these (TEB 0.2 m / 0.2 rad; a Go1 stops precisely).
+  double xy_goal_tolerance = 0.1;
+  double yaw_goal_tolerance = 0.1;
+
+  // Robustness.
+  /// Also optimise bands passing the nearest obstacle or person on its other side when the band
+  /// comes within this margin of min_obstacle_dist (min_person_dist) of it (TEB's homotopy class
+  /// planning, restricted to the one obstacle that matters; TEB explores up to 5 classes in
+  /// parallel threads, which users find too slow).
+  double homotopy_trigger_margin = 0.5;
+  /// A detour band starts through a point this far beyond min_obstacle_dist (min_person_dist).
+  double homotopy_detour_margin = 0.15;
+  /// How far a detour may swing out sideways to find room beside that obstacle, m.
+  double homotopy_max_offset = 3.0;
+  /// A band of another class replaces the current one only when its cost is below this
+  /// fraction of the current band's (TEB selection_cost_hysteresis; < 1 damps the left-right
+  /// oscillation TEB users report).
+  double selection_cost_hysteresis = 0.9;
+  /// Seconds of band cost per m^2 of squared violation of min_obstacle_dist / min_person_dist
+  /// when candidates are compared (TEB selection_obst_cost_scale).
+  double selection_obst_cost_scale = 100.0;
+  /// The first poses checked against the costmap before a band is used (TEB).
+  int feasibility_check_no_poses = 5;
+  /// A checked pose must be this far from static obstacles (the robot's circumscribed radius).
+  double feasibility_min_obstacle_dist = 0.36;
+  /// ... and this far from each predicted person (robot radius plus a person's body).
+  double feasibility_min_person_dist = 0.6;
+
+  template <class V>
+  void visit(V& v) {
+    v("kinematics", kinematics, "\"omnidirectional\" (relaxed front-back) or \"differential\"");
+    v("dt_ref", dt_ref, "desired time between band poses, s");
+    v("dt_hysteresis", dt_hysteresis, "band resizing hysteresis around dt_ref, s");
+    v("min_samples", min_samples, "fewest band poses");
+    v("max_samples", max_samples, "most band poses");
+    v("no_inner_iterations", no_inner_iterations, "solver iterations per outer iteration");
+    v("no_outer_iterations", no_outer_iterations, "resize-and-solve rounds per cycle");
+    v("initial_trust_region_radius", initial_trust_region_radius, "first Levenberg-Marquardt trust region");
+    v("min_lm_diagonal", min_lm_diagonal, "smallest Levenberg-Marquardt damping per parameter");
+    v("force_reinit_new_goal_dist", force_reinit_new_goal_dist, "goal jump that restarts the band, m");
+    v("max_vel_x", max_vel_x, "forward speed limit, m/s");
+    v("max_vel_x_backwards", max_vel_x_backwards, "backward speed limit (positive), m/s");
+    v("max_vel_y", max_vel_y, "sideways speed limit (omnidirectional), m/s");
+    v("max_vel_theta", max_vel_theta, "yaw rate limit, rad/s");
+    v("acc_lim_x", acc_lim_x, "forward/backward acceleration limit, m/s^2");
+    v("acc_lim_y", acc_lim_y, "sideways acceleration limit (omnidirectional), m/s^2");
+    v("acc_lim_theta", acc_lim_theta, "yaw acceleration limit, rad/s^2");
+    v("penalty_epsilon", penalty_epsilon, "margin inside every bound");
+    v("min_obstacle_dist", min_obstacle_dist, "minimum distance of the robot centre to obstacles, m");
+    v("inflation_dist", inflation_dist, "distance below which obstacles cost a little, m");
+    v("min_person_dist", min_person_dist, "minimum robot-person centre distance along the band, m");
+    v("person_inflation_dist", person_inflation_dist, "distance below which people cost a little, m");
+    v("person_uncertainty_sigmas", person_uncertainty_sigmas, "standard deviations a prediction widens a person");
+    v("person_cutoff_dist", person_cutoff_dist, "pose-person distance beyond which no term is added, m");
+    v("viapoint_separation", viapoint_separation, "via-point spacing along the global path, m");
+    v("weight_max_vel_x", weight_max_vel_x, "weight of the vx limit");
+    v("weight_max_vel_y", weight_max_vel_y, "weight of the vy limit");
+    v("weight_max_vel_theta", weight_max_vel_theta, "weight of the yaw rate limit");
+    v("weight_acc_lim_x", weight_acc_lim_x, "weight of the x acceleration limit");
+    v("weight_acc_lim_y", weight_acc_lim_y, "weight of the y acceleration limit");
+    v("weight_acc_lim_theta", weight_acc_lim_theta, "weight of the yaw acceleration limit");
+    v("weight_kinematics_nh", weight_kinematics_nh, "weight of the non-holonomic term (differential)");
+    v("weight_kinematics_forward_drive", weight_kinematics_forward_drive,
+      "weight of the backward-motion penalty (differential)");
+    v("weight_optimaltime", weight_optimaltime, "weight of the total time");
+    v("weight_obstacle", weight_obstacle, "weight of the min_obstacle_dist hinge");
+    v("weight_inflation", weight_inflation, "weight of the inflation_dist hinge");
+    v("weight_dynamic_obstacle", weight_dynamic_obstacle, "weight of the min_person_dist hinge");
+    v("weight_dynamic_obstacle_inflation", weight_dynamic_obstacle_inflation,
+      "weight of the person_inflation_dist hinge");
+    v("weight_viapoint", weight_viapoint, "weight of the pull toward each via-point");
+    v("weight_adapt_factor", weight_adapt_factor, "obstacle weight growth per outer iteration");
+    v("control_period", control_period, "time one command holds, s");
+    v("xy_goal_tolerance", xy_goal_tolerance, "distance at which the goal counts as reached, m");
+    v("yaw_goal_tolerance", yaw_goal_tolerance, "heading error at which the goal counts as reached, rad");
+    v("homotopy_trigger_margin", homotopy_trigger_margin,
+      "clearance margin below which bands on the nearest obstacle's other side are tried, m");
+    v("homotopy_detour_margin", homotopy_detour_margin, "clearance margin of a detour band's start point, m");
+    v("homotopy_max_offset", homotopy_max_offset, "farthest sideways swing of a detour band, m");
+    v("selection_cost_hysteresis", selection_cost_hysteresis, "cost fraction a new class must beat");
+    v("selection_obst_cost_scale", selection_obst_cost_scale, "selection cost per m^2 of clearance violation, s");
+    v("feasibility_check_no_poses", feasibility_check_no_poses, "leading poses checked before a band is used");
+    v("feasibility_min_obstacle_dist", feasibility_min_obstacle_dist, "clearance a checked pose needs, m");
+    v("feasibility_min_person_dist", feasibility_min_person_dist, "person clearance a checked pose needs, m");
+  }
+};
+
+}  // namespace stepaside::planning

@@ -1,0 +1,63 @@
+#include "planning/teb_obstacle_term.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace stepaside::planning::teb {
+
+FieldSample sample_field(const DistanceField& field, const Eigen::Vector2d& p) {
+  const OccupancyGrid& grid = field.grid();
+  FieldSample s;
+  if (grid.empty() || !std::isfinite(field.at(0, 0)) || !p.allFinite()) {
+    s.distance = std::numeric_limits<double>::infinity();
+    return s;
+  }
+  // Continuous cell coordinates with the centres on integers.
+  const Eigen::Vector2d c = (p - grid.origin) / grid.resolution - Eigen::Vector2d(0.5, 0.5);
+  const Eigen::Vector2d clamped(std::clamp(c.x(), 0.0, double(grid.width - 1)),
+                                std::clamp(c.y(), 0.0, double(grid.height - 1)));
+  const int c0 = std::min(static_cast<int>(clamped.x()), std::max(grid.width - 2, 0));
+  const int r0 = std::min(static_cast<int>(clamped.y()), std::max(grid.height - 2, 0));
+  const int c1 = std::min(c0 + 1, grid.width - 1), r1 = std::min(r0 + 1, grid.height - 1);
+  const double fx = clamped.x() - c0, fy = clamped.y() - r0;
+  const double d00 = field.at(c0, r0), d10 = field.at(c1, r0), d01 = field.at(c0, r1), d11 = field.at(c1, r1);
+  s.distance = (1 - fx) * (1 - fy) * d00 + fx * (1 - fy) * d10 + (1 - fx) * fy * d01 + fx * fy * d11;
+  // Inside the span the interpolant's own slope; along a clamped axis it is flat.
+  if (c.x() == clamped.x()) s.gradient.x() = ((1 - fy) * (d10 - d00) + fy * (d11 - d01)) / grid.resolution;
+  if (c.y() == clamped.y()) s.gradient.y() = ((1 - fx) * (d01 - d00) + fx * (d11 - d10)) / grid.resolution;
+  const Eigen::Vector2d out = (c - clamped) * grid.resolution;
+  const double outside = out.norm();
+  if (outside > 0.0) {
+    s.distance += outside;
+    s.gradient += out / outside;
+  }
+  return s;
+}
+
+ObstacleTerm::ObstacleTerm(const DistanceField& field, double min_dist, double inflation_dist, double scale_min,
+                           double scale_inflation)
+    : field_(field), min_dist_(min_dist), inflation_dist_(inflation_dist), scale_min_(scale_min),
+      scale_inflation_(scale_inflation) {}
+
+bool ObstacleTerm::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const FieldSample s = sample_field(field_, {parameters[0][0], parameters[0][1]});
+  const bool near_min = s.distance < min_dist_, near_inflation = s.distance < inflation_dist_;  // false on +inf
+  residuals[0] = near_min ? scale_min_ * (min_dist_ - s.distance) : 0.0;
+  residuals[1] = near_inflation ? scale_inflation_ * (inflation_dist_ - s.distance) : 0.0;
+  if (jacobians && jacobians[0]) {
+    double* j = jacobians[0];  // row-major 2 x 3
+    std::fill(j, j + 6, 0.0);
+    if (near_min) {
+      j[0] = -scale_min_ * s.gradient.x();
+      j[1] = -scale_min_ * s.gradient.y();
+    }
+    if (near_inflation) {
+      j[3] = -scale_inflation_ * s.gradient.x();
+      j[4] = -scale_inflation_ * s.gradient.y();
+    }
+  }
+  return true;
+}
+
+}  // namespace stepaside::planning::teb

@@ -1,0 +1,90 @@
+#pragma once
+// The local planner of the paper (section IV-C): a Timed Elastic Band (teb_local_planner) that
+// drives the robot to its avoidance point or along the global path, here with the relaxed
+// front-back constraint: with kinematics "omnidirectional" the band may walk backward or
+// sideways within their own limits at no extra cost, so a quadruped retreats without turning
+// around first. "differential" is the standard TEB for comparison.
+//
+// Each plan() is one control cycle:
+//   1. the previous band, pruned to the robot's pose (warm start), or a new one along the path;
+//   2. optimised (TebBand: no_outer_iterations x no_inner_iterations);
+//   3. if it comes close to an obstacle or person, new bands passing that one on its other
+//      side(s) are optimised too (homotopy_detours), and the cheapest feasible band wins, the
+//      current one keeping its place unless beaten by selection_cost_hysteresis;
+//   4. a band is feasible when its first feasibility_check_no_poses poses (and the midpoints
+//      between them) clear static obstacles and the predicted people;
+//   5. the command for the next control period is the chosen band's first segment velocity,
+//      within the velocity limits and the acceleration limits from the measured velocity. With
+//      no feasible band the robot brakes to a stop within its limits and the band is dropped.
+
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "planning/teb_band.hpp"
+
+namespace stepaside::planning {
+
+struct TebRequest {
+  Time now = 0.0;  ///< time of `start`; must not go backward between calls
+  Pose2 start;     ///< robot pose, map frame
+  Command velocity;  ///< measured body-frame velocity of the robot
+  Pose2 goal;
+  const DistanceField* field = nullptr;      ///< static obstacles (nullptr: free space)
+  std::span<const Eigen::Vector2d> path;     ///< optional global path from the robot to the goal
+  std::span<const PredictedPerson> people;   ///< predictions; unusable() ones are skipped
+};
+
+struct TebResult {
+  enum class Status {
+    kOk,
+    kGoalReached,     ///< within the goal tolerances: braking to a stop
+    kInvalidInput,    ///< non-finite start, goal, velocity or time: braking (or zero)
+    kTimeWentBackwards,  ///< now before the previous call's: warm start dropped, braking
+    kNoFeasibleBand,  ///< every band failed the solver or the feasibility check: braking
+  };
+  Status status = Status::kInvalidInput;
+  Command command;          ///< body frame, for the next control_period
+  std::string message;      ///< why, when not kOk
+  int candidates = 0;       ///< bands optimised this cycle
+  int skipped_people = 0;   ///< predictions rejected as unusable
+  bool switched_class = false;  ///< a band of another homotopy class replaced the current one
+
+  bool ok() const { return status == Status::kOk; }
+};
+
+std::string_view to_string(TebResult::Status status);
+
+class TimedElasticBand {
+ public:
+  /// Throws std::invalid_argument on an unknown kinematics name.
+  explicit TimedElasticBand(const TebConfig& config = {});
+
+  /// One control cycle. Never throws on bad input: the status says what happened.
+  TebResult plan(const TebRequest& request);
+
+  /// The band the last plan() chose; nullptr before any and after a fallback.
+  const TebBand* band() const { return band_ ? &*band_ : nullptr; }
+  void clear() { band_.reset(); }
+  const TebConfig& config() const { return config_; }
+
+ private:
+  /// Closest clearance margin of a band and where: see the .cpp.
+  struct Approach;
+  Approach closest_approach(const TebBand& band, const TebScene& scene) const;
+  /// Margin of a point above min_obstacle_dist / min_person_dist at time t (people at t).
+  double margin(const Eigen::Vector2d& p, Time t, const TebScene& scene) const;
+  bool feasible(const TebBand& band, const TebScene& scene) const;
+  /// Total time plus selection_obst_cost_scale times the squared clearance violations.
+  double selection_cost(const TebBand& band, const TebScene& scene) const;
+  Command command_from(const TebBand& band, const Command& velocity) const;
+  /// From `velocity` toward zero as fast as the acceleration limits allow in one period.
+  Command braking(const Command& velocity) const;
+
+  TebConfig config_;
+  teb::Kinematics model_;
+  std::optional<TebBand> band_;
+  std::optional<Time> last_now_;
+};
+
+}  // namespace stepaside::planning
