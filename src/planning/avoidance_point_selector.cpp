@@ -1,0 +1,203 @@
+#include "planning/avoidance_point_selector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/random.hpp"
+
+namespace stepaside::planning {
+
+const char* to_string(AvoidanceOutcome outcome) {
+  switch (outcome) {
+    case AvoidanceOutcome::kSelected: return "selected";
+    case AvoidanceOutcome::kFallbackRetreatAlongPath: return "fallback: retreat along the way the robot came";
+    case AvoidanceOutcome::kFallbackAwayFromPeople: return "fallback: retreat away from the people";
+    case AvoidanceOutcome::kFallbackStay: return "fallback: stay";
+  }
+  return "unknown";
+}
+
+AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : config_(c) {
+  const auto non_negative = [](double x) { return std::isfinite(x) && x >= 0.0; };
+  if (c.samples < 0) throw std::invalid_argument("avoidance point: samples must be >= 0");
+  if (!non_negative(c.rrt_step) || c.rrt_step == 0.0) throw std::invalid_argument("avoidance point: rrt_step must be > 0");
+  if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
+      !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance))
+    throw std::invalid_argument("avoidance point: weights, safety_saturation and fallback_distance must be >= 0");
+}
+
+AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, const PotentialField& field,
+                                                 const AvoidanceRequest& request, const Eigen::Vector2d& x,
+                                                 double path_length) const {
+  AvoidanceCandidate c;
+  c.position = x;
+  c.safety = std::min(costmap.distance_field().distance(x), config_.safety_saturation);
+  c.distance = path_length;
+  c.potential = field.value(x);
+  c.hysteresis = request.previous_point ? (x - *request.previous_point).norm() : 0.0;
+  c.score = config_.w_safe * c.safety - config_.w_dist * c.distance - config_.w_pot * c.potential -
+            config_.w_hyst * c.hysteresis;  // equation 8
+  return c;
+}
+
+namespace {
+
+// A uniform point over the grid's extent.
+Eigen::Vector2d uniform_in(const OccupancyGrid& grid, Rng& rng) {
+  const Eigen::Vector2d hi = grid.extent_max();
+  return {rng.uniform(grid.origin.x(), hi.x()), rng.uniform(grid.origin.y(), hi.y())};
+}
+
+}  // namespace
+
+void AvoidancePointSelector::sample_direct(const LocalCostmap& costmap, const PotentialField& field,
+                                           const AvoidanceRequest& request, AvoidanceChoice& choice) const {
+  Rng rng(static_cast<std::uint64_t>(config_.seed));
+  for (int i = 0; i < config_.samples; ++i) {
+    const Eigen::Vector2d x = uniform_in(costmap.grid(), rng);
+    if (!field.feasible(x)) {
+      ++choice.rejected_infeasible;
+    } else if (!field.path_feasible(request.robot, x)) {
+      ++choice.rejected_path;
+    } else {
+      choice.candidates.push_back(score(costmap, field, request, x, (x - request.robot).norm()));
+    }
+  }
+}
+
+void AvoidancePointSelector::sample_tree(const LocalCostmap& costmap, const PotentialField& field,
+                                         const AvoidanceRequest& request, AvoidanceChoice& choice) const {
+  Rng rng(static_cast<std::uint64_t>(config_.seed));
+  // Node 0 of the tree is the robot; candidate k is node k + 1 (the robot itself is scored
+  // apart, by select()).
+  std::vector<Eigen::Vector2d> nodes = {request.robot};
+  std::vector<double> cost = {0.0};
+  for (int i = 0; i < config_.samples; ++i) {
+    const Eigen::Vector2d target = uniform_in(costmap.grid(), rng);
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      const double d2 = (nodes[n] - target).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        nearest = n;
+      }
+    }
+    const Eigen::Vector2d from = nodes[nearest];
+    const double length = std::min(std::sqrt(best), config_.rrt_step);
+    if (length < 1e-9) continue;
+    const Eigen::Vector2d x = from + length * (target - from).normalized();
+    if (!field.feasible(x)) {
+      ++choice.rejected_infeasible;
+    } else if (!field.path_feasible(from, x)) {
+      ++choice.rejected_path;
+    } else {
+      nodes.push_back(x);
+      cost.push_back(cost[nearest] + length);
+      AvoidanceCandidate c = score(costmap, field, request, x, cost.back());
+      c.parent = static_cast<int>(nearest) - 1;
+      choice.candidates.push_back(c);
+    }
+  }
+}
+
+void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const {
+  const Eigen::Vector2d robot = request.robot;
+  std::ostringstream why;
+  why << "no feasible avoidance point (" << choice.rejected_infeasible << " samples infeasible, "
+      << choice.rejected_path << " blocked on the way)";
+  if (!robot.allFinite()) {
+    choice.outcome = AvoidanceOutcome::kFallbackStay;
+    choice.point = robot;
+    choice.path = {robot};
+    choice.message = "robot position not finite: staying";
+    return;
+  }
+  // Back along the robot's recent positions, newest first, for fallback_distance.
+  double left = config_.fallback_distance;
+  std::vector<Eigen::Vector2d> path = {robot};
+  for (auto it = request.came_from.rbegin(); it != request.came_from.rend() && left > 0.0; ++it) {
+    if (!it->allFinite()) continue;
+    const Eigen::Vector2d step = *it - path.back();
+    const double length = step.norm();
+    if (length < 1e-9) continue;
+    path.push_back(length <= left ? *it : Eigen::Vector2d(path.back() + (left / length) * step));
+    left -= length;
+  }
+  if (path.size() > 1) {
+    choice.outcome = AvoidanceOutcome::kFallbackRetreatAlongPath;
+    choice.path = path;
+    choice.point = path.back();
+    why << ": retreating " << (config_.fallback_distance - std::max(0.0, left)) << " m along the way the robot came";
+    choice.message = why.str();
+    return;
+  }
+  // Away from the people, nearest weighted most.
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
+  for (const prediction::PredictedPerson& person : request.people) {
+    if (!person.position.allFinite()) continue;
+    const Eigen::Vector2d e = robot - person.position;
+    const double d = e.norm();
+    if (d > 1e-6) away += e / (d * (1.0 + d));
+  }
+  if (away.norm() > 1e-9) {
+    choice.outcome = AvoidanceOutcome::kFallbackAwayFromPeople;
+    choice.point = robot + config_.fallback_distance * away.normalized();
+    choice.path = {robot, choice.point};
+    why << ": retreating " << config_.fallback_distance << " m away from the people";
+    choice.message = why.str();
+    return;
+  }
+  choice.outcome = AvoidanceOutcome::kFallbackStay;
+  choice.point = robot;
+  choice.path = {robot};
+  why << ", no past path and nobody to move away from: staying";
+  choice.message = why.str();
+}
+
+AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, const PotentialField& field,
+                                               const AvoidanceRequest& request) const {
+  AvoidanceChoice choice;
+  if (!request.robot.allFinite()) {
+    fall_back(request, choice);
+    return choice;
+  }
+  if (field.feasible(request.robot)) choice.candidates.push_back(score(costmap, field, request, request.robot, 0.0));
+  const std::size_t first_sample = choice.candidates.size();
+  if (config_.rrt_tree) {
+    sample_tree(costmap, field, request, choice);
+    // Tree parents index candidates from first_sample on.
+    for (std::size_t i = first_sample; i < choice.candidates.size(); ++i)
+      if (choice.candidates[i].parent >= 0) choice.candidates[i].parent += static_cast<int>(first_sample);
+  } else {
+    sample_direct(costmap, field, request, choice);
+  }
+  if (choice.candidates.empty()) {
+    fall_back(request, choice);
+    return choice;
+  }
+  const auto best = std::max_element(choice.candidates.begin(), choice.candidates.end(),
+                                     [](const auto& a, const auto& b) { return a.score < b.score; });
+  choice.best = static_cast<int>(best - choice.candidates.begin());
+  choice.outcome = AvoidanceOutcome::kSelected;
+  choice.point = best->position;
+  // The branch from x* back to the robot, then reversed.
+  choice.path.clear();
+  for (int i = choice.best; i >= 0; i = choice.candidates[static_cast<size_t>(i)].parent) {
+    choice.path.push_back(choice.candidates[static_cast<size_t>(i)].position);
+    if (!config_.rrt_tree) break;
+  }
+  if (choice.path.back() != request.robot) choice.path.push_back(request.robot);
+  std::reverse(choice.path.begin(), choice.path.end());
+  std::ostringstream why;
+  why << "x* = (" << best->position.x() << ", " << best->position.y() << ") with Q = " << best->score << " of "
+      << choice.candidates.size() << " feasible candidates (" << choice.rejected_infeasible << " samples infeasible, "
+      << choice.rejected_path << " blocked on the way)";
+  choice.message = why.str();
+  return choice;
+}
+
+}  // namespace stepaside::planning

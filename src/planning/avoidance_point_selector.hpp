@@ -1,0 +1,131 @@
+#pragma once
+// Avoidance-point selection (paper section IV-B): candidates are sampled from the robot's pose in
+// the potential field's feasible domain, and the one maximising
+//
+//   Q(x) = w_safe S(x) - w_dist D(x, x_start) - w_pot U(x) - w_hyst H(x, x_prev)      (8)
+//
+// is the avoidance point x*. S is the safety margin d(x) (saturated at safety_saturation: beyond
+// the conflict radius more room is not more safety, and an unbounded S would send the robot to
+// the far edge of the map), D the path length from the robot, U the potential of equations 5-7,
+// H the distance to the previously chosen point (0 when there is none).
+//
+// Two samplers:
+//   - direct (the paper's simplified variant): uniform samples over the map, each joined to the
+//     robot by a straight line; a sample is rejected if its cell is infeasible or the line
+//     crosses an infeasible cell (PotentialField::path_feasible);
+//   - RRT tree (the paper's "full tree extension"), for non-convex free space such as a corridor
+//     with a corner: each sample extends the nearest tree node by at most rrt_step towards it;
+//     every node is a candidate and D is its path length along the tree.
+// The robot's own position is always a candidate when it is feasible, so staying put competes.
+//
+// When no candidate is feasible the selector falls back, and says so in the result: it retreats
+// fallback_distance along the way the robot came (its recent positions), or, without those,
+// straight away from the people, or, with neither, stays where it is.
+//
+// Sampling is deterministic: every call draws from a fresh Rng seeded with `seed`.
+
+#include <Eigen/Core>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "planning/local_costmap.hpp"
+#include "planning/potential_field.hpp"
+
+namespace stepaside::planning {
+
+struct AvoidancePointConfig {
+  int samples = 500;                ///< candidates drawn (tree: extension attempts)
+  bool rrt_tree = false;            ///< grow a tree instead of straight lines from the robot
+  double rrt_step = 0.4;            ///< m, longest tree edge
+  double w_safe = 1.0;              ///< per m of S
+  double w_dist = 0.1;              ///< per m of path
+  double w_pot = 0.5;               ///< per unit of U
+  double w_hyst = 0.2;              ///< per m from the previous point
+  double safety_saturation = 1.5;   ///< m, S = min(d(x), this)
+  double fallback_distance = 1.0;   ///< m, how far a fallback retreats
+  int seed = 1;
+
+  template <class V>
+  void visit(V& v) {
+    v("samples", samples, "candidates sampled (with rrt_tree: tree extension attempts)");
+    v("rrt_tree", rrt_tree, "grow an RRT tree from the robot instead of straight-line samples");
+    v("rrt_step", rrt_step, "longest edge of the RRT tree, m");
+    v("w_safe", w_safe, "weight of the safety margin S in Q (equation 8), 1/m");
+    v("w_dist", w_dist, "weight of the path length D in Q (equation 8), 1/m");
+    v("w_pot", w_pot, "weight of the potential U in Q (equation 8)");
+    v("w_hyst", w_hyst, "weight of the jump H from the previous avoidance point in Q (equation 8), 1/m");
+    v("safety_saturation", safety_saturation, "S is d(x) capped at this, m");
+    v("fallback_distance", fallback_distance, "how far the fallback retreats when nothing is feasible, m");
+    v("seed", seed, "seed of the sampler (each call starts from it)");
+  }
+};
+
+/// One scored candidate, with the terms of equation 8.
+struct AvoidanceCandidate {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double safety = 0.0;      ///< S, m
+  double distance = 0.0;    ///< D, m
+  double potential = 0.0;   ///< U
+  double hysteresis = 0.0;  ///< H, m
+  double score = 0.0;       ///< Q
+  int parent = -1;          ///< RRT tree: index of the parent candidate (-1: the robot)
+};
+
+enum class AvoidanceOutcome {
+  kSelected,                  ///< the best feasible candidate
+  kFallbackRetreatAlongPath,  ///< nothing feasible: back along the way the robot came
+  kFallbackAwayFromPeople,    ///< nothing feasible, no past path: straight away from the people
+  kFallbackStay,              ///< nothing feasible, no past path, nobody around: stay
+};
+const char* to_string(AvoidanceOutcome outcome);
+
+struct AvoidanceChoice {
+  AvoidanceOutcome outcome = AvoidanceOutcome::kSelected;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  ///< x*, m, map frame
+  /// From the robot to x*: two points for a direct candidate or a fallback, the tree branch
+  /// for an RRT candidate.
+  std::vector<Eigen::Vector2d> path;
+  std::vector<AvoidanceCandidate> candidates;  ///< every feasible candidate, scored
+  int best = -1;                               ///< index into candidates (-1 for a fallback)
+  int rejected_infeasible = 0;                 ///< samples on infeasible cells
+  int rejected_path = 0;                       ///< samples whose path crosses an infeasible cell
+  std::string message;                         ///< what was chosen and why, for the report
+};
+
+/// What the selector needs besides the maps; plain values the pipeline fills.
+struct AvoidanceRequest {
+  Eigen::Vector2d robot = Eigen::Vector2d::Zero();   ///< x_start, map frame
+  std::optional<Eigen::Vector2d> previous_point;     ///< x_prev, the last cycle's x*
+  std::span<const Eigen::Vector2d> came_from;        ///< the robot's recent positions, oldest first
+  std::span<const prediction::PredictedPerson> people;
+};
+
+class AvoidancePointSelector {
+ public:
+  /// Throws std::invalid_argument for a config that cannot work (samples < 0, rrt_step <= 0,
+  /// negative weights or distances).
+  explicit AvoidancePointSelector(const AvoidancePointConfig& config = {});
+
+  /// Samples, scores and picks x* on `field` (computed on `costmap`). A robot position that is
+  /// not finite gets the fallback that needs no position: it stays, and the message says why.
+  AvoidanceChoice select(const LocalCostmap& costmap, const PotentialField& field,
+                         const AvoidanceRequest& request) const;
+
+  const AvoidancePointConfig& config() const { return config_; }
+
+ private:
+  /// Equation 8 for a feasible point reached by a path of length `path_length`.
+  AvoidanceCandidate score(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
+                           const Eigen::Vector2d& x, double path_length) const;
+  void sample_direct(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
+                     AvoidanceChoice& choice) const;
+  void sample_tree(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
+                   AvoidanceChoice& choice) const;
+  void fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const;
+
+  AvoidancePointConfig config_;
+};
+
+}  // namespace stepaside::planning

@@ -1,0 +1,229 @@
+#include "planning/avoidance_point_selector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "planning/test_maps.hpp"
+#include "prediction/conflict_risk.hpp"
+
+namespace stepaside::planning {
+namespace {
+
+using prediction::PredictedPerson;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One avoidance step as the pipeline will run it: fuse, field, select.
+struct Scene {
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  std::vector<PredictedPerson> people;
+  Eigen::Vector2d robot = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> came_from;
+  AvoidancePointConfig config;
+  LocalCostmap costmap;
+  PotentialField field;
+
+  AvoidanceChoice run() {
+    costmap.update(robot, &known, {}, people);
+    field.compute(costmap, people);
+    AvoidanceRequest request;
+    request.robot = robot;
+    request.came_from = came_from;
+    request.people = people;
+    return AvoidancePointSelector(config).select(costmap, field, request);
+  }
+};
+
+// Every chosen point must be feasible and reachable by the returned path.
+void expect_reachable(const Scene& scene, const AvoidanceChoice& choice) {
+  ASSERT_EQ(choice.outcome, AvoidanceOutcome::kSelected) << choice.message;
+  ASSERT_GE(choice.best, 0);
+  EXPECT_TRUE(scene.field.feasible(choice.point));
+  ASSERT_GE(choice.path.size(), 1u);
+  EXPECT_EQ(choice.path.front(), scene.robot);
+  EXPECT_EQ(choice.path.back(), choice.point);
+  for (size_t i = 1; i < choice.path.size(); ++i)
+    EXPECT_TRUE(scene.field.path_feasible(choice.path[i - 1], choice.path[i]));
+  for (const AvoidanceCandidate& c : choice.candidates) EXPECT_LE(c.score, choice.candidates[choice.best].score);
+}
+
+TEST(AvoidanceScene, HeadOnPersonTowardsAStationaryRobotStepsAsideAwayFromThePath) {
+  Scene scene;
+  scene.people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const AvoidanceChoice choice = scene.run();
+  expect_reachable(scene, choice);
+  EXPECT_LT(choice.point.y(), -1.0) << choice.message;  // off the person's path, to the robot's right
+  EXPECT_LT(choice.point.x(), 1.0);                      // not towards the person
+  EXPECT_GT(choice.point.x(), -1.5);
+  EXPECT_GT(choice.candidates.size(), 100u);
+  EXPECT_GT(choice.rejected_infeasible + choice.rejected_path, 0);
+}
+
+TEST(AvoidanceScene, TwoPeopleFromOppositeSidesPicksTheGapThatStaysFree) {
+  // One from the left, one from the right, both crossing 0.8 m ahead of the robot: the space
+  // behind it stays free.
+  Scene scene;
+  scene.people = {{1, {0.8, 4.0}, {0.0, -1.3}}, {2, {0.8, -4.0}, {0.0, 1.3}}};
+  const AvoidanceChoice choice = scene.run();
+  expect_reachable(scene, choice);
+  EXPECT_LT(choice.point.x(), -0.4) << choice.message;
+  EXPECT_LT(std::abs(choice.point.y()), 1.0);
+}
+
+TEST(AvoidanceScene, AWallOnOneSidePicksTheOpenSide) {
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, 10.0, -1.0);  // wall 1 m to the robot's right
+  scene.people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const AvoidanceChoice choice = scene.run();
+  expect_reachable(scene, choice);
+  EXPECT_EQ(scene.field.goal().rule, GoalRule::kMirrorSide);
+  EXPECT_GT(choice.point.y(), 1.0) << choice.message;
+}
+
+TEST(AvoidanceScene, NarrowCorridorWithAPersonComingRetreatsAlongTheCorridor) {
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, 10.0, -0.8);  // a 1.6 m corridor along x
+  test::fill(scene.known, -10.0, 0.8, 10.0, 10.0);
+  scene.people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const AvoidanceChoice choice = scene.run();
+  expect_reachable(scene, choice);
+  EXPECT_LT(choice.point.x(), -1.0) << choice.message;  // backed away from the person
+  EXPECT_LT(std::abs(choice.point.y()), 0.45);          // inside the corridor
+}
+
+TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
+  // A 0.6 m closet: no cell is 0.39 m from the walls.
+  Scene scene;
+  scene.known = test::open_map(-10.0, -10.0, 10.0, 10.0, 0.05);
+  test::fill(scene.known, -10.0, -10.0, 10.0, 10.0);
+  test::fill(scene.known, -0.3, -0.3, 0.3, 0.3, OccupancyGrid::kFree);
+  scene.people = {{1, {2.0, 0.0}, {-1.0, 0.0}}};
+  scene.came_from = {{-3.0, 0.0}, {-1.0, 0.0}, {-0.5, 0.0}};
+  const AvoidanceChoice back = scene.run();
+  EXPECT_EQ(back.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath);
+  EXPECT_TRUE(back.candidates.empty());
+  EXPECT_EQ(back.best, -1);
+  EXPECT_NEAR(back.point.x(), -1.0, 1e-9);  // 1 m back along the way it came
+  EXPECT_NE(back.message.find("no feasible avoidance point"), std::string::npos) << back.message;
+  EXPECT_NE(back.message.find("along the way the robot came"), std::string::npos) << back.message;
+
+  scene.came_from.clear();
+  const AvoidanceChoice away = scene.run();
+  EXPECT_EQ(away.outcome, AvoidanceOutcome::kFallbackAwayFromPeople);
+  EXPECT_NEAR(away.point.x(), -1.0, 1e-9);
+  EXPECT_NE(away.message.find("away from the people"), std::string::npos) << away.message;
+
+  scene.people.clear();
+  const AvoidanceChoice stay = scene.run();
+  EXPECT_EQ(stay.outcome, AvoidanceOutcome::kFallbackStay);
+  EXPECT_EQ(stay.point, scene.robot);
+  EXPECT_STRNE(to_string(stay.outcome), "unknown");
+}
+
+TEST(AvoidanceScene, APersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
+  // The whole chain from measurements: a person passing 3 m to the side of the idle robot.
+  prediction::Predictor predictor;
+  prediction::ConflictRisk risk;
+  const std::vector<prediction::TrackId> ids = {5};
+  const std::vector<StampedPose> robot = {StampedPose{0.0, Pose3::from_pose2(Pose2(0.0, 0.0, 0.0))}};
+  for (int k = 0; k <= 90; ++k) {
+    const double t = 0.1 * k;
+    predictor.update(5, t, Eigen::Vector2d(-6.0 + 1.3 * t, 3.0));
+    const prediction::ConflictAssessment a = risk.update(t, predictor, ids, robot);
+    ASSERT_EQ(a.status, prediction::ConflictStatus::kEvaluated);
+    ASSERT_FALSE(a.risk) << "t=" << t;
+  }
+  // Its swept footprint never comes near the robot either: staying put is feasible and safe.
+  Scene scene;
+  scene.people = prediction::predicted_people(predictor, ids, 4.6);  // abreast of the robot
+  const AvoidanceChoice choice = scene.run();
+  expect_reachable(scene, choice);
+  EXPECT_GT(scene.costmap.distance_field().distance(scene.robot), 2.0);
+}
+
+TEST(AvoidanceScene, RrtTreeReachesAroundACornerWhereStraightLinesCannot) {
+  // An L-shaped corridor, 1.6 m wide: along x from the robot at (2, 0) westwards, turning north
+  // at x in [-0.8, 0.8]. The target is up the northern leg, out of sight of the robot.
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, 10.0, 10.0);
+  test::fill(scene.known, -0.8, -0.8, 10.0, 0.8, OccupancyGrid::kFree);
+  test::fill(scene.known, -0.8, -0.8, 0.8, 10.0, OccupancyGrid::kFree);
+  scene.robot = {2.0, 0.0};
+  scene.costmap.update(scene.robot, &scene.known, {}, {});
+  scene.field.compute(scene.costmap, Eigen::Vector2d(0.0, 3.0));
+  AvoidanceRequest request;
+  request.robot = scene.robot;
+
+  const AvoidanceChoice direct = AvoidancePointSelector(scene.config).select(scene.costmap, scene.field, request);
+  ASSERT_EQ(direct.outcome, AvoidanceOutcome::kSelected);
+  EXPECT_LT(direct.point.y(), 1.0) << "a straight line cannot turn the corner";
+
+  AvoidancePointConfig tree_config;
+  tree_config.rrt_tree = true;
+  scene.config = tree_config;
+  const AvoidanceChoice tree = AvoidancePointSelector(tree_config).select(scene.costmap, scene.field, request);
+  expect_reachable(scene, tree);
+  EXPECT_GT(tree.point.y(), 1.5) << tree.message;
+  EXPECT_LT(std::abs(tree.point.x()), 0.45);
+  EXPECT_GE(tree.path.size(), 3u) << "the branch bends";
+  EXPECT_GT(tree.candidates[tree.best].distance, (tree.point - scene.robot).norm() + 0.1);
+}
+
+TEST(AvoidancePointSelector, HysteresisKeepsThePreviousChoiceWhenTwoSidesAreEqual) {
+  // A standing person straight ahead and a wall behind: left and right are mirror images.
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, -0.8, 10.0);
+  scene.people = {{1, {1.0, 0.0}, {0.0, 0.0}}};
+  scene.costmap.update(scene.robot, &scene.known, {}, scene.people);
+  scene.field.compute(scene.costmap, scene.robot);
+  AvoidanceRequest request;
+  request.robot = scene.robot;
+  request.people = scene.people;
+  for (const double side : {1.0, -1.0}) {
+    request.previous_point = Eigen::Vector2d(-0.5, side * 1.2);
+    const AvoidanceChoice choice = AvoidancePointSelector().select(scene.costmap, scene.field, request);
+    ASSERT_EQ(choice.outcome, AvoidanceOutcome::kSelected);
+    EXPECT_GT(side * choice.point.y(), 0.3) << "side " << side << ": " << choice.message;
+  }
+  // Without the hysteresis term the previous point makes no difference.
+  AvoidancePointConfig no_hysteresis;
+  no_hysteresis.w_hyst = 0.0;
+  request.previous_point = Eigen::Vector2d(-0.5, 1.2);
+  const Eigen::Vector2d a = AvoidancePointSelector(no_hysteresis).select(scene.costmap, scene.field, request).point;
+  request.previous_point = Eigen::Vector2d(-0.5, -1.2);
+  const Eigen::Vector2d b = AvoidancePointSelector(no_hysteresis).select(scene.costmap, scene.field, request).point;
+  EXPECT_EQ(a, b);
+}
+
+TEST(AvoidancePointSelector, IsDeterministicAndHandlesABadRobotPosition) {
+  Scene scene;
+  scene.people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const AvoidanceChoice a = scene.run();
+  const AvoidanceChoice b = scene.run();
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  EXPECT_EQ(a.point, b.point);
+
+  AvoidanceRequest request;
+  request.robot = {kNaN, 0.0};
+  const AvoidanceChoice bad = AvoidancePointSelector().select(scene.costmap, scene.field, request);
+  EXPECT_EQ(bad.outcome, AvoidanceOutcome::kFallbackStay);
+  EXPECT_NE(bad.message.find("not finite"), std::string::npos);
+}
+
+TEST(AvoidancePointSelector, RejectsAConfigThatCannotWork) {
+  AvoidancePointConfig config;
+  config.samples = -1;
+  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
+  config = {};
+  config.rrt_step = 0.0;
+  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
+  config = {};
+  config.w_pot = kNaN;
+  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepaside::planning
