@@ -4,7 +4,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
 #include <stdexcept>
 
@@ -26,7 +25,7 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-PointwiseLio::PointwiseLio(const PointwiseLioConfig& config)
+PointwiseLio::PointwiseLio(const LioConfig& config)
     : config_(config),
       T_imu_lidar_(config.extrinsics.T_imu_lidar()),
       T_imu_base_(config.extrinsics.T_imu_base()),
@@ -34,10 +33,10 @@ PointwiseLio::PointwiseLio(const PointwiseLioConfig& config)
       gate_(config.imu),
       initializer_(config.init, config.gravity),
       map_(config.map) {
-  if (!(config_.group_duration > 0.0)) throw std::invalid_argument("group_duration must be positive");
-  if (config_.max_iterations < 1) throw std::invalid_argument("max_iterations must be at least 1");
-  if (config_.match.num_match_points < 3) throw std::invalid_argument("num_match_points must be at least 3");
-  if (!(config_.lidar_meas_cov > 0.0 && config_.gyro_meas_cov > 0.0 && config_.accel_meas_cov > 0.0))
+  if (!(config_.pointwise.group_duration > 0.0)) throw std::invalid_argument("group_duration must be positive");
+  if (config_.pointwise.max_iterations < 1) throw std::invalid_argument("max_iterations must be at least 1");
+  if (config_.pointwise.match.num_match_points < 3) throw std::invalid_argument("num_match_points must be at least 3");
+  if (!(config_.lidar_meas_cov > 0.0 && config_.pointwise.gyro_meas_cov > 0.0 && config_.pointwise.accel_meas_cov > 0.0))
     throw std::invalid_argument("measurement variances must be positive");
   if (!(config_.gravity > 0.0)) throw std::invalid_argument("gravity must be positive");
   P_ = initial_covariance();
@@ -46,13 +45,13 @@ PointwiseLio::PointwiseLio(const PointwiseLioConfig& config)
 PointwiseLio::Cov PointwiseLio::initial_covariance() const {
   Vec d;
   const auto set = [&](int at, double std) { d.segment<3>(at).setConstant(std * std); };
-  set(kRot, config_.init_rotation_std);
-  set(kPos, config_.init_position_std);
-  set(kVel, config_.init_velocity_std);
+  set(kRot, config_.initial.rotation);
+  set(kPos, config_.initial.position);
+  set(kVel, config_.initial.velocity);
   set(kOmega, 1.0);   // replaced by the first reading
   set(kAcc, 1.0);
-  set(kBg, config_.init_gyro_bias_std);
-  set(kBa, config_.init_accel_bias_std);
+  set(kBg, config_.initial.gyro_bias);
+  set(kBa, config_.initial.accel_bias);
   return d.asDiagonal();
 }
 
@@ -120,8 +119,8 @@ void PointwiseLio::propagate(Time t) {
   F.block<3, 3>(kVel, kAcc) = R * dt;
   P_ = F * P_ * F.transpose();
   for (int i = 0; i < 3; ++i) {
-    P_(kOmega + i, kOmega + i) += config_.gyro_process_noise * dt;
-    P_(kAcc + i, kAcc + i) += config_.accel_process_noise * dt;
+    P_(kOmega + i, kOmega + i) += config_.pointwise.gyro_process_noise * dt;
+    P_(kAcc + i, kAcc + i) += config_.pointwise.accel_process_noise * dt;
     P_(kBg + i, kBg + i) += config_.gyro_bias_noise * dt;
     P_(kBa + i, kBa + i) += config_.accel_bias_noise * dt;
   }
@@ -162,13 +161,13 @@ void PointwiseLio::update_imu(const ImuReading& r) {
     if (r.gyro_ok[i]) {
       rows[m] = i;
       y[m] = w_m[i] - x_.w[i] - x_.bg[i];
-      var[m++] = config_.gyro_meas_cov;
+      var[m++] = config_.pointwise.gyro_meas_cov;
     }
   for (int i = 0; i < 3; ++i)
     if (r.accel_ok[i]) {
       rows[m] = 3 + i;
       y[m] = a_m[i] - x_.a[i] - x_.ba[i];
-      var[m++] = config_.accel_meas_cov;
+      var[m++] = config_.pointwise.accel_meas_cov;
     }
   if (m == 0) return;
   Eigen::Matrix<double, kDim, Eigen::Dynamic> PHt(kDim, m);
@@ -210,13 +209,13 @@ int PointwiseLio::update_points(const FramePoints& pts, const std::vector<std::s
     const Eigen::Vector3d p_imu = T_imu_lidar_ * pts.lidar[j];
     const Eigen::Vector3d p_at = so3_exp(x_.w * dt) * p_imu;  // in the IMU frame at t_g
     const Eigen::Vector3d q = R0 * p_at + x_.p + x_.v * dt;
-    map_.knn(q, config_.match.num_match_points, neighbors_);
-    if (static_cast<int>(neighbors_.size()) < config_.match.num_match_points) continue;
-    const auto plane = fit_plane(neighbors_, config_.match.plane_thr);
+    map_.knn(q, config_.pointwise.match.num_match_points, neighbors_);
+    if (static_cast<int>(neighbors_.size()) < config_.pointwise.match.num_match_points) continue;
+    const auto plane = fit_plane(neighbors_, config_.pointwise.match.plane_thr);
     if (!plane) continue;
     const double r = plane->distance(q);
     const double range = pts.lidar[j].norm();
-    if (std::abs(r) > config_.match.max_residual || !(range > config_.match.match_s * r * r)) continue;
+    if (std::abs(r) > config_.pointwise.match.max_residual || !(range > config_.pointwise.match.match_s * r * r)) continue;
     matches_.push_back({p_imu, dt, range, plane->normal, plane->offset});
     abs_residual_sum += std::abs(r);
   }
@@ -234,7 +233,7 @@ int PointwiseLio::update_points(const FramePoints& pts, const std::vector<std::s
   State x = x0;
   Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> d6 = Eigen::Matrix<double, 6, 1>::Zero();  // x - x0, pose block
-  for (int it = 0; it < config_.max_iterations; ++it) {
+  for (int it = 0; it < config_.pointwise.max_iterations; ++it) {
     const Eigen::Matrix3d R = x.q.toRotationMatrix();
     Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
@@ -271,20 +270,6 @@ Pose3 PointwiseLio::imu_pose_at(std::size_t k, Time t) const {
   const State& s = snapshots_[k];
   const double dt = t - s.t;
   return {s.q * so3_exp(s.w * dt), s.p + s.v * dt};
-}
-
-std::optional<std::string> PointwiseLio::health_problem(int matched, double mean_residual) const {
-  const auto& h = config_.health;
-  if (!(x_.q.coeffs().allFinite() && x_.p.allFinite() && x_.v.allFinite() && P_.allFinite()))
-    return "non-finite state";
-  if (x_.v.norm() > h.max_speed) return fmt::format("speed {:.1f} m/s above {:.1f}", x_.v.norm(), h.max_speed);
-  const double pos_std = std::sqrt(P_.diagonal().segment<3>(kPos).maxCoeff());
-  if (!(pos_std <= h.max_position_std)) return fmt::format("position std {:.2f} m above {:.2f}", pos_std, h.max_position_std);
-  const double rot_std = std::sqrt(P_.diagonal().segment<3>(kRot).maxCoeff());
-  if (!(rot_std <= h.max_rotation_std)) return fmt::format("rotation std {:.2f} rad above {:.2f}", rot_std, h.max_rotation_std);
-  if (matched >= h.min_points_for_residual_check && mean_residual > h.max_mean_residual)
-    return fmt::format("mean point-to-plane innovation {:.3f} m above {:.3f}", mean_residual, h.max_mean_residual);
-  return std::nullopt;
 }
 
 OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
@@ -330,8 +315,8 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
       const Time t0 = pts.time[selected[next]];
       group.clear();
       // A group ends at the duration or at the next IMU sample, whichever comes first.
-      const Time limit = imu_buffer_.empty() ? t0 + config_.group_duration
-                                             : std::min(t0 + config_.group_duration, imu_buffer_.front().sample.stamp);
+      const Time limit = imu_buffer_.empty() ? t0 + config_.pointwise.group_duration
+                                             : std::min(t0 + config_.pointwise.group_duration, imu_buffer_.front().sample.stamp);
       while (next < selected.size() && (group.empty() || pts.time[selected[next]] < limit))
         group.push_back(selected[next++]);
       propagate(t0);
@@ -343,7 +328,9 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   snapshots_.push_back(x_);
 
   const double mean_residual = matched > 0 ? abs_residual_sum / matched : 0.0;
-  if (const auto problem = health_problem(matched, mean_residual)) {
+  const bool finite = x_.q.coeffs().allFinite() && x_.p.allFinite() && x_.v.allFinite() && P_.allFinite();
+  if (const auto problem = health_problem(config_.health, finite, x_.v, P_.diagonal().segment<3>(kRot),
+                                          P_.diagonal().segment<3>(kPos), matched, mean_residual)) {
     ++counters_.divergences;
     out.health = OdometryHealth::kDiverged;
     out.health_message = *problem + "; re-initialised at the last healthy pose";

@@ -29,118 +29,19 @@
 #include <optional>
 #include <vector>
 
-#include "lio/extrinsics.hpp"
 #include "lio/frame_points.hpp"
 #include "lio/imu_input.hpp"
+#include "lio/lio_config.hpp"
 #include "lio/odometry.hpp"
 #include "lio/static_initializer.hpp"
 #include "lio/voxel_hash_map.hpp"
 
 namespace stepaside::lio {
 
-/// The point-to-plane association shared by both odometries.
-struct PlaneMatchConfig {
-  int num_match_points = 5;
-  double plane_thr = 0.1;
-  double match_s = 81.0;
-  double max_residual = 0.5;
-
-  template <class V>
-  void visit(V& v) {
-    v("num_match_points", num_match_points, "map neighbours a plane is fitted to (Point-LIO NUM_MATCH_POINTS)");
-    v("plane_thr", plane_thr, "a plane is used only if every neighbour is within this distance of it, m (Point-LIO plane_thr)");
-    v("match_s", match_s,
-      "a residual r of a point at range |p| is used only if |p| > match_s r^2 (Point-LIO match_s): far "
-      "points may be further off their plane");
-    v("max_residual", max_residual, "larger point-to-plane distances are never correspondences, m");
-  }
-};
-
-/// When a frame counts as diverged.
-struct HealthConfig {
-  double max_speed = 10.0;
-  double max_position_std = 1.0;
-  double max_rotation_std = 0.5;
-  double max_mean_residual = 0.25;
-  int min_points_for_residual_check = 50;
-
-  template <class V>
-  void visit(V& v) {
-    v("max_speed", max_speed, "a faster estimated velocity is divergence, m/s (a Go1 trots below 2)");
-    v("max_position_std", max_position_std, "a larger position standard deviation is divergence, m");
-    v("max_rotation_std", max_rotation_std, "a larger rotation standard deviation is divergence, rad");
-    v("max_mean_residual", max_mean_residual,
-      "a frame whose matched points lie farther than this from their planes on average (before the "
-      "update) does not fit the map: divergence, m");
-    v("min_points_for_residual_check", min_points_for_residual_check,
-      "the residual check needs at least this many matched points in the frame");
-  }
-};
-
-struct PointwiseLioConfig {
-  ExtrinsicsConfig extrinsics;
-  ImuInputConfig imu;
-  StaticInitConfig init;
-  PlaneMatchConfig match;
-  HealthConfig health;
-  VoxelHashMapConfig map{.voxel_size = 0.5, .max_points_per_voxel = 20, .min_point_spacing = 0.1,
-                         .nearby_type = 6, .max_voxels = 100000};
-  double map_radius = 40.0;
-  double blind = 0.3;
-  double scan_leaf_size = 0.3;
-  double group_duration = 0.001;
-  int max_iterations = 3;
-  double lidar_meas_cov = 0.01;
-  double gyro_meas_cov = 0.01;
-  double accel_meas_cov = 0.01;
-  double gyro_process_noise = 1000.0;
-  double accel_process_noise = 500.0;
-  double gyro_bias_noise = 1e-4;
-  double accel_bias_noise = 1e-4;
-  double gravity = kStandardGravity;
-  double init_rotation_std = 0.01;
-  double init_position_std = 0.01;
-  double init_velocity_std = 0.2;
-  double init_gyro_bias_std = 0.01;
-  double init_accel_bias_std = 0.1;
-
-  template <class V>
-  void visit(V& v) {
-    v("extrinsics", extrinsics, "IMU -> LiDAR and LiDAR -> base");
-    v("imu", imu, "IMU units, saturation and gap detection");
-    v("init", init, "initialisation from a static period");
-    v("match", match, "point-to-plane association");
-    v("health", health, "divergence checks");
-    v("map", map, "the incremental voxel map (Point-LIO filter_size_map ~ min_point_spacing)");
-    v("map_radius", map_radius, "map voxels farther than this from the robot are dropped, m");
-    v("blind", blind, "points closer to the sensor are dropped (robot body, blind zone), m");
-    v("scan_leaf_size", scan_leaf_size,
-      "one point per leaf of this size updates the filter (Point-LIO filter_size_surf), m; every point is "
-      "still deskewed and output");
-    v("group_duration", group_duration, "points within this time share one propagation and update, s");
-    v("max_iterations", max_iterations, "iterations of the iterated update per point group");
-    v("lidar_meas_cov", lidar_meas_cov, "point-to-plane residual variance, m^2 (Point-LIO lidar_meas_cov)");
-    v("gyro_meas_cov", gyro_meas_cov, "gyro measurement variance, (rad/s)^2 (Point-LIO imu_meas_omg_cov)");
-    v("accel_meas_cov", accel_meas_cov, "accelerometer measurement variance, (m/s^2)^2 (Point-LIO imu_meas_acc_cov)");
-    v("gyro_process_noise", gyro_process_noise,
-      "variance growth of the angular-rate state, (rad/s)^2/s (Point-LIO gyr_cov_output)");
-    v("accel_process_noise", accel_process_noise,
-      "variance growth of the specific-force state, (m/s^2)^2/s (Point-LIO acc_cov_output)");
-    v("gyro_bias_noise", gyro_bias_noise, "gyro bias variance growth, (rad/s)^2/s (Point-LIO b_gyr_cov)");
-    v("accel_bias_noise", accel_bias_noise, "accelerometer bias variance growth, (m/s^2)^2/s (Point-LIO b_acc_cov)");
-    v("gravity", gravity, "gravity magnitude, m/s^2");
-    v("init_rotation_std", init_rotation_std, "initial rotation uncertainty, rad");
-    v("init_position_std", init_position_std, "initial position uncertainty, m");
-    v("init_velocity_std", init_velocity_std, "initial velocity uncertainty, m/s");
-    v("init_gyro_bias_std", init_gyro_bias_std, "initial gyro bias uncertainty, rad/s");
-    v("init_accel_bias_std", init_accel_bias_std, "initial accelerometer bias uncertainty, m/s^2");
-  }
-};
-
 class PointwiseLio final : public Odometry {
  public:
   /// Throws std::invalid_argument on a config it cannot work with.
-  explicit PointwiseLio(const PointwiseLioConfig& config = {});
+  explicit PointwiseLio(const LioConfig& config = {});
 
   std::string name() const override { return "pointwise"; }
   void initialize(const Pose3& T_map_base, Time t, const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero()) override;
@@ -180,9 +81,8 @@ class PointwiseLio final : public Odometry {
   int update_points(const FramePoints& pts, const std::vector<std::size_t>& group, double& abs_residual_sum);
   void commit(const State& s, const Cov& P);
   Pose3 imu_pose_at(std::size_t snapshot, Time t) const;
-  std::optional<std::string> health_problem(int matched, double mean_residual) const;
 
-  PointwiseLioConfig config_;
+  LioConfig config_;
   Pose3 T_imu_lidar_, T_imu_base_;
   Eigen::Vector3d g_;
   ImuGate gate_;

@@ -18,8 +18,8 @@ ImuSample imu(Time t, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel)
 PointFrame empty_frame(Time t) { return {t, {}}; }
 
 // A config whose IMU sits at the base origin, so the base pose is the IMU pose.
-PointwiseLioConfig colocated() {
-  PointwiseLioConfig c;
+LioConfig colocated() {
+  LioConfig c;
   c.extrinsics.lidar_in_imu.setZero();
   c.extrinsics.lidar_mount.setZero();
   return c;
@@ -58,7 +58,7 @@ TEST(PointwiseLio, ConstantAccelerationIsIntegratedExactly) {
 }
 
 TEST(PointwiseLio, StaticPeriodInitialisesGravityAndGyroBias) {
-  PointwiseLioConfig c = colocated();
+  LioConfig c = colocated();
   PointwiseLio odom(c);
   const Eigen::Quaterniond q_true = quaternion_from_rpy(0.1, -0.05, 0.0);
   const Eigen::Vector3d bias(0.01, -0.02, 0.005);
@@ -124,7 +124,7 @@ TEST(PointwiseLio, BadInputIsCountedAndNeverYieldsANanPose) {
 }
 
 TEST(PointwiseLio, DivergenceIsReportedAndReinitialisedAtTheLastHealthyPose) {
-  PointwiseLioConfig c = colocated();
+  LioConfig c = colocated();
   c.imu.accel_saturation = 1e6;  // let the absurd reading through
   PointwiseLio odom(c);
   odom.initialize(Pose3(), 0.0);
@@ -143,8 +143,8 @@ TEST(PointwiseLio, DivergenceIsReportedAndReinitialisedAtTheLastHealthyPose) {
 }
 
 TEST(PointwiseLio, RejectsUnusableConfig) {
-  PointwiseLioConfig c;
-  c.group_duration = 0.0;
+  LioConfig c;
+  c.pointwise.group_duration = 0.0;
   EXPECT_THROW(PointwiseLio{c}, std::invalid_argument);
   c = {};
   c.lidar_meas_cov = -1.0;
@@ -168,7 +168,7 @@ TEST(PointwiseLioSequence, ClippedGyroAxisNoLongerBiasesTheEstimate) {
       if (r.times[i] > 1.5) sum += r.angular_velocity[i].z(), ++n;
     return sum / n;
   };
-  PointwiseLioConfig c;
+  LioConfig c;
   c.imu.gyro_saturation = 1.5;
   PointwiseLio checked(c);
   const auto with_check = testing::run_sequence(sc, checked, spin);
