@@ -48,17 +48,19 @@ void run(benchmark::State& state, const std::string& scenario) {
   const auto clouds = simulate(scenario);
   perception::DynamicObjectDetector detector;
   for (int i = 0; i < kWarmupFrames; ++i) detector.process(clouds[static_cast<std::size_t>(i)]);
-  std::size_t next = kWarmupFrames, points = 0, objects = 0;
+  std::size_t next = kWarmupFrames, points = 0, objects = 0, rays = 0;
   for (auto _ : state) {
     const perception::PosedCloud& cloud = clouds[next];
     const perception::Detection d = detector.process(cloud);
     points += cloud.size();
     objects += d.objects.size();
+    rays += detector.map().rays_cast();
     benchmark::DoNotOptimize(d.objects.data());
     if (++next == clouds.size()) next = kWarmupFrames;
   }
   state.counters["points_per_frame"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kAvgIterations);
   state.counters["objects_per_frame"] = benchmark::Counter(static_cast<double>(objects), benchmark::Counter::kAvgIterations);
+  state.counters["rays_per_frame"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kAvgIterations);
   state.counters["blocks"] = static_cast<double>(detector.map().blocks().block_count());
 }
 

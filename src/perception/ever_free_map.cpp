@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "perception/neighborhood.hpp"
@@ -53,12 +54,28 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
   hit_index_.reset(cloud.size() / 2);
   const float min_range = static_cast<float>(map_.config().min_range);
   const float max_range = static_cast<float>(map_.config().max_range);
+  const BlockGrid& grid = map_.blocks();
+  // Consecutive points of a scan mostly fall in one block: look it up only when it changes.
+  BlockIndex cached_index(std::numeric_limits<int>::min(), 0, 0);
+  Block* block = nullptr;
+  VoxelIndex last_voxel = VoxelIndex::Zero();
+  std::int32_t last_index = -1;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const float range = (cloud.points[i] - cloud.origins[i]).norm();
     if (!(range >= min_range && range <= max_range)) continue;
     const VoxelIndex vi = map_.index_of(cloud.points[i]);
-    Voxel* v = map_.voxel(vi);
-    if (v == nullptr) continue;  // space never reached by a ray cannot be known free
+    const BlockIndex b = grid.block_of(vi);
+    if (b != cached_index) {
+      block = grid.find(b);
+      cached_index = b;
+    }
+    if (block == nullptr) continue;  // space never reached by a ray cannot be known free
+    // Neighbouring points of a scan line often share a voxel: then no lookup at all.
+    if (!hits.voxels.empty() && vi == last_voxel) {
+      hits.point_voxel[i] = last_index;
+      continue;
+    }
+    Voxel* v = &block->voxels[grid.local_index(vi)];
     const auto [index, inserted] =
         hit_index_.try_emplace(pack_key(vi), static_cast<std::int32_t>(hits.voxels.size()));
     if (inserted) {
@@ -67,6 +84,8 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
       v->last_hit = frame;
     }
     hits.point_voxel[i] = index;
+    last_voxel = vi;
+    last_index = index;
   }
   return hits;
 }

@@ -17,6 +17,8 @@ const TsdfConfig& checked(const TsdfConfig& c) {
     throw std::invalid_argument("tsdf: need 0 <= min_range < max_range");
   if (!(c.max_weight >= 1.0)) throw std::invalid_argument("tsdf.max_weight must be >= 1");
   if (c.max_ray_collisions < 1) throw std::invalid_argument("tsdf.max_ray_collisions must be >= 1");
+  if (c.end_subsampling < 0 || c.end_subsampling > 16)
+    throw std::invalid_argument("tsdf.end_subsampling must be in [0, 16]");
   // A ray's voxels (up to max_range + truncation away) must never be dropped or aliased.
   if (!(c.keep_radius > c.max_range + c.truncation + 2.0 * c.voxel_size * c.voxels_per_side))
     throw std::invalid_argument("tsdf.keep_radius must exceed max_range + truncation + 2 blocks");
@@ -35,22 +37,40 @@ TsdfMap::TsdfMap(const TsdfConfig& config)
 
 void TsdfMap::integrate(const PosedCloud& cloud, std::int32_t frame) {
   touched_.clear();
+  rays_cast_ = rays_subsampled_ = 0;
   if (cloud.size() == 0) return;
   const float block_size = voxel_size_ * static_cast<float>(blocks_.voxels_per_side());
   blocks_.drop_beyond(cloud.origins.back(), static_cast<float>(config_.keep_radius), block_size);
 
   const float min_range = static_cast<float>(config_.min_range);
   const float max_range = static_cast<float>(config_.max_range);
+  const bool subsample = config_.end_subsampling > 0;
+  const float inv_cell = inv_voxel_size_ * static_cast<float>(config_.end_subsampling);
+  if (subsample) {
+    surface_ends_.reset(cloud.size() / 4);
+    clear_ends_.reset(cloud.size() / 16);
+  }
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f d = cloud.points[i] - cloud.origins[i];
     const float range = d.norm();
     if (!std::isfinite(range) || range < min_range) continue;
     // Beyond max_range the return is not trusted as a surface, but the space in front of it
     // is still seen to be free (Dynablox's allow_clear).
-    if (range > max_range)
-      cast_ray(cloud.origins[i], d / range, max_range, false, frame);
-    else
-      cast_ray(cloud.origins[i], d / range, range, true, frame);
+    const bool surface = range <= max_range;
+    const Eigen::Vector3f dir = d / range;
+    const float length = surface ? range : max_range;
+    if (subsample) {
+      // Cells are whole fractions of a voxel, so rays ending in one cell end in one voxel and
+      // walk back through the same voxels up to a cell's width apart.
+      const Eigen::Vector3f end = cloud.origins[i] + length * dir;
+      VoxelKeyMap& ends = surface ? surface_ends_ : clear_ends_;
+      if (!ends.try_emplace(pack_key(voxel_index_of(end, inv_cell)), 0).second) {
+        ++rays_subsampled_;
+        continue;
+      }
+    }
+    ++rays_cast_;
+    cast_ray(cloud.origins[i], dir, length, surface, frame);
   }
 }
 

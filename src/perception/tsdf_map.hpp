@@ -10,6 +10,7 @@
 #include "perception/block_grid.hpp"
 #include "perception/posed_cloud.hpp"
 #include "perception/voxel.hpp"
+#include "perception/voxel_key_map.hpp"
 
 namespace stepaside::perception {
 
@@ -22,6 +23,7 @@ struct TsdfConfig {
   double max_weight = 1000.0;      ///< cap on a voxel's weight (Dynablox's max_weight)
   int max_ray_collisions = 2;      ///< see visit()
   double keep_radius = 25.0;       ///< m, blocks farther from the sensor are dropped
+  int end_subsampling = 1;         ///< see visit()
 
   template <class V>
   void visit(V& v) {
@@ -36,6 +38,10 @@ struct TsdfConfig {
       "a ray walking back to the sensor stops after this many consecutive voxels already carved "
       "free in the same frame (rays converge near the sensor; each voxel is carved once a frame)");
     v("keep_radius", keep_radius, "blocks farther than this from the sensor are dropped, m");
+    v("end_subsampling", end_subsampling,
+      "a ray is cast only if no earlier ray of the frame ended in the same cell of "
+      "voxel_size / end_subsampling (Voxblox's start_voxel_subsampling_factor): the rays it "
+      "drops would update the same voxels; 0 casts every ray");
   }
 };
 
@@ -60,6 +66,10 @@ class TsdfMap {
   /// keep radius of the frame's last sensor origin are dropped first.
   void integrate(const PosedCloud& cloud, std::int32_t frame);
 
+  /// Rays of the last integrate() that were cast, and those dropped by end_subsampling.
+  std::size_t rays_cast() const { return rays_cast_; }
+  std::size_t rays_subsampled() const { return rays_subsampled_; }
+
  private:
   void cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float range,
                 bool surface, std::int32_t frame);
@@ -70,6 +80,8 @@ class TsdfMap {
   float voxel_size_, inv_voxel_size_, truncation_, max_weight_;
   BlockGrid blocks_;
   std::vector<Block*> touched_;
+  VoxelKeyMap surface_ends_, clear_ends_;  ///< end cells of this frame's rays, by kind
+  std::size_t rays_cast_ = 0, rays_subsampled_ = 0;
 };
 
 }  // namespace stepaside::perception

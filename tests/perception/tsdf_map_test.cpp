@@ -188,6 +188,35 @@ TEST(TsdfMap, ConvergingRaysCarveEachVoxelOncePerFrame) {
   }
 }
 
+// Rays of one frame that end in one voxel would walk back through the same voxels: with
+// end_subsampling 1 only the first is cast; with 0 every one is.
+TEST(TsdfMap, RaysEndingInOneVoxelAreCastOnce) {
+  PosedCloud c;
+  const Eigen::Vector3f o(0.1f, 0.1f, 0.5f);
+  for (const Eigen::Vector3f& p : {Eigen::Vector3f(5.02f, 0.05f, 0.45f), Eigen::Vector3f(5.15f, 0.12f, 0.55f),
+                                   Eigen::Vector3f(5.1f, 1.1f, 0.5f)}) {
+    c.origins.push_back(o);
+    c.points.push_back(p);
+  }
+  TsdfConfig cfg;
+  cfg.end_subsampling = 1;
+  TsdfMap once(cfg);
+  once.integrate(c, 0);
+  EXPECT_EQ(once.rays_cast(), 2u);
+  EXPECT_EQ(once.rays_subsampled(), 1u);
+  for (const auto& p : c.points) EXPECT_GE(once.voxel(once.index_of(p))->weight, 1.f);
+  // The next frame starts afresh.
+  once.integrate(c, 1);
+  EXPECT_EQ(once.rays_cast(), 2u);
+
+  cfg.end_subsampling = 0;
+  TsdfMap every(cfg);
+  every.integrate(c, 0);
+  EXPECT_EQ(every.rays_cast(), 3u);
+  EXPECT_EQ(every.rays_subsampled(), 0u);
+  EXPECT_FLOAT_EQ(every.voxel(every.index_of(c.points[0]))->weight, 2.f);
+}
+
 // Memory stays bounded around the sensor: driving 200 m leaves only the blocks near the end.
 TEST(TsdfMap, BlocksBeyondTheKeepRadiusAreDropped) {
   TsdfMap map;  // keep radius 25 m
@@ -233,6 +262,9 @@ TEST(TsdfMap, RejectsInconsistentConfig) {
   EXPECT_THROW(TsdfMap{cfg}, std::invalid_argument);
   cfg = {};
   cfg.truncation = 0.1;
+  EXPECT_THROW(TsdfMap{cfg}, std::invalid_argument);
+  cfg = {};
+  cfg.end_subsampling = -1;
   EXPECT_THROW(TsdfMap{cfg}, std::invalid_argument);
 }
 
