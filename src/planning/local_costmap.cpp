@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace stepaside::planning {
 
@@ -62,11 +63,24 @@ CostmapFusion LocalCostmap::update(const Eigen::Vector2d& robot_position, const 
   OccupancyGrid grid(cells_per_side_, cells_per_side_, res, origin, OccupancyGrid::kFree);
 
   if (known_map != nullptr && !known_map->empty()) {
+    // The known-map column of every local column and row of every local row, looked up once
+    // (clamped in floating point first: the known map's origin may be anywhere), -1 outside.
+    const auto index = [](double v, double origin, double resolution, int n) {
+      const double i = std::floor((v - origin) / resolution);
+      return i >= 0.0 && i < n ? static_cast<int>(i) : -1;
+    };
+    std::vector<int> known_col(static_cast<size_t>(grid.width));
+    for (int c = 0; c < grid.width; ++c)
+      known_col[static_cast<size_t>(c)] =
+          index(grid.origin.x() + (c + 0.5) * res, known_map->origin.x(), known_map->resolution, known_map->width);
     for (int r = 0; r < grid.height; ++r) {
+      const int kr = index(grid.origin.y() + (r + 0.5) * res, known_map->origin.y(), known_map->resolution,
+                           known_map->height);
+      if (kr < 0) continue;  // beyond the known map: only perception can say
       for (int c = 0; c < grid.width; ++c) {
-        const auto cell = known_map->cell_of(grid.center_of(c, r));
-        if (!cell) continue;  // beyond the known map: only perception can say
-        const std::int8_t v = known_map->at(cell->x(), cell->y());
+        const int kc = known_col[static_cast<size_t>(c)];
+        if (kc < 0) continue;
+        const std::int8_t v = known_map->at(kc, kr);
         if (v == OccupancyGrid::kOccupied || (v == OccupancyGrid::kUnknown && config_.unknown_is_obstacle))
           grid.at(c, r) = OccupancyGrid::kOccupied;
       }
