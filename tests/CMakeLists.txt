@@ -34,3 +34,10 @@ add_test(NAME report_opens_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/report_in_chromium.sh $<TARGET_FILE:stepaside>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/e2e)
 set_tests_properties(report_opens_in_chromium PROPERTIES LABELS integration TIMEOUT 300)
+
+# The MCAP log checked by the reference implementations (@mcap/core, @foxglove/rosmsg2-serialization,
+# @foxglove/schemas with ajv; tests/node, installed by scripts/setup --tests).
+add_test(NAME run_mcap_validates_with_npm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/check_run_mcap.sh $<TARGET_FILE:stepaside>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/node)
+set_tests_properties(run_mcap_validates_with_npm PROPERTIES LABELS integration TIMEOUT 300)
