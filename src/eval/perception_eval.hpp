@@ -1,0 +1,90 @@
+#pragma once
+// `stepaside eval perception`: the perception step (free-space detection, clustering, tracking)
+// scored against ground truth on a simulated scenario, or run over a real scan sequence with
+// poses (KITTI velodyne .bin files), writing perception.json and, for scenarios, report.html.
+//
+// Scenario scoring (issue 4):
+// - point level: the points 0.5-20 m from the sensor; truth "dynamic" = on a person who is
+//   moving (faster than `moving_speed`); points of standing people and label -1 are not scored
+//   (a standing person is static space to a free-space test); precision, recall, IoU over all
+//   scored points of all frames from `score_from` on;
+// - object level: each frame, moving people with at least `min_points_in_view` points in range
+//   are paired with the confirmed tracks seen this frame by a gated assignment on ground-plane
+//   distance (`match_distance`). detection_rate = paired / in view; a confirmed track that is
+//   paired in fewer than half of the frames it is seen in is a false track; id_switches counts
+//   the changes of track id paired with a person; velocity_rmse_mps is over the pairs;
+//   first_detection_latency_s is, worst over people, the time from the first frame a person is
+//   moving in view to their first pairing;
+// - timing: CPU time of the perception step per frame (thread CPU clock: the figure does not
+//   depend on what else the machine runs).
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "perception/perception_step.hpp"
+#include "sim/scenario.hpp"
+
+namespace stepaside::eval {
+
+struct PerceptionEvalConfig {
+  double score_from = 0.5;       ///< s
+  double moving_speed = 0.2;     ///< m/s
+  int min_points_in_view = 25;   ///< points
+  double match_distance = 0.75;  ///< m
+  double min_range = 0.5;        ///< m
+  double max_range = 20.0;       ///< m
+  int snapshots = 8;             ///< in the report
+
+  template <class V>
+  void visit(V& v) {
+    v("score_from", score_from, "frames before this time are run but not scored, s");
+    v("moving_speed", moving_speed, "a person faster than this is moving (their points are dynamic), m/s");
+    v("min_points_in_view", min_points_in_view, "points in range for a person to count as in view");
+    v("match_distance", match_distance, "largest track-person distance on the ground that pairs them, m");
+    v("min_range", min_range, "scored points are at least this far from the sensor, m");
+    v("max_range", max_range, "and at most this far, m");
+    v("snapshots", snapshots, "frames drawn in report.html");
+  }
+};
+
+/// Where the scenario run takes its LiDAR poses from.
+std::vector<std::string> pose_source_names();  // truth, pointwise, frame
+
+struct PerceptionEvalResult {
+  nlohmann::json summary;  ///< what perception.json holds
+  nlohmann::json details;  ///< per person and counts, for the console and the report
+  std::filesystem::path summary_path, report_path;
+};
+
+/// Runs `scenario` in closed loop with its own controller, perceiving with `pose_source`
+/// ("truth": each point with the true pose at its time; "pointwise"/"frame": the odometry's
+/// deskewed points, started at the true initial pose). Writes out_dir/perception.json and
+/// out_dir/report.html. Throws std::invalid_argument for an unknown pose source.
+PerceptionEvalResult run_perception_eval(const sim::Scenario& scenario, const std::string& pose_source,
+                                         const std::filesystem::path& out_dir,
+                                         const perception::PerceptionConfig& perception = {},
+                                         const PerceptionEvalConfig& config = {});
+
+/// A scan of a sequence: points in the sensor frame and the sensor pose in the sequence frame.
+struct PosedScan {
+  std::vector<Eigen::Vector3f> points;
+  Pose3 T_world_sensor;
+};
+
+/// Reads `dir`'s *.bin KITTI velodyne scans in name order (float32 x y z reflectance) and the
+/// KITTI-format pose file (one 3x4 row-major matrix per line, one line per scan). Throws
+/// formats::FormatError on a malformed file or a count mismatch.
+std::vector<PosedScan> read_kitti_sequence(const std::filesystem::path& dir, const std::filesystem::path& poses);
+
+/// Runs the perception step over the scans (10 Hz, each scan placed with its one pose: KITTI
+/// scans are not deskewed) and writes out_dir/perception.json with the figures that apply to a
+/// static scene without labels: false_tracks_per_min (every confirmed track is false),
+/// dynamic_points_per_scan, ms_per_frame_median, ms_per_frame_p99.
+PerceptionEvalResult run_kitti_perception_eval(const std::vector<PosedScan>& scans,
+                                               const std::filesystem::path& out_dir,
+                                               const perception::PerceptionConfig& perception = {});
+
+}  // namespace stepaside::eval
