@@ -1,0 +1,174 @@
+#include "eval/lio_eval.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+
+#include "eval/lio_report.hpp"
+#include "eval/progress.hpp"
+#include "eval/sim_run.hpp"
+#include "lio/make_odometry.hpp"
+#include "perception/posed_cloud.hpp"
+#include "sim/simulator.hpp"
+
+namespace stepaside::eval {
+namespace {
+
+constexpr double kRpeDistance = 10.0;  // m
+
+// CPU time of this thread, ms: on a shared machine wall time also counts the other processes.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+struct Rpe {
+  double trans = NAN, rot_deg = NAN;
+};
+
+// Mean relative pose error over every stretch of kRpeDistance of true path starting at a frame.
+Rpe relative_pose_error(const std::vector<Pose3>& est, const std::vector<Pose3>& truth) {
+  std::vector<double> along(truth.size(), 0.0);
+  for (std::size_t i = 1; i < truth.size(); ++i) along[i] = along[i - 1] + (truth[i].t - truth[i - 1].t).norm();
+  double sum_t = 0.0, sum_r = 0.0;
+  int n = 0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    j = std::max(j, i);
+    while (j < truth.size() && along[j] - along[i] < kRpeDistance) ++j;
+    if (j == truth.size()) break;
+    const Pose3 d_est = est[i].inverse() * est[j];
+    const Pose3 d_true = truth[i].inverse() * truth[j];
+    const Pose3 e = d_true.inverse() * d_est;
+    sum_t += e.t.norm();
+    sum_r += so3_log(e.q).norm() * 180.0 / M_PI;
+    ++n;
+  }
+  if (n == 0) return {};
+  return {sum_t / n, sum_r / n};
+}
+
+}  // namespace
+
+lio::LioConfig config_for_scenario(const sim::Scenario& sc, lio::LioConfig c) {
+  c.extrinsics.lidar_mount = sc.lidar.mount_xyz;
+  c.extrinsics.lidar_mount_rpy = sc.lidar.mount_rpy;
+  c.extrinsics.lidar_in_imu = -sc.imu.lidar_to_imu;  // the simulated IMU's axes are the LiDAR's
+  c.extrinsics.lidar_in_imu_rpy.setZero();
+  c.imu.accel_scale = sc.imu.accel_in_g ? lio::kStandardGravity : 1.0;
+  c.imu.gyro_saturation = sc.imu.gyro_range;
+  c.imu.accel_saturation = sc.imu.accel_range;
+  return c;
+}
+
+LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& options) {
+  const lio::LioConfig config = config_for_scenario(sc, options.config);
+  const auto odometry = lio::make_odometry(config);
+  auto controller = make_controller(sc.controller, sc);
+  sim::Simulator sim(sc);
+  const Pose3 T_base_lidar = sim.T_base_lidar();
+  std::vector<StampedPose> truth{{0.0, sim.truth().T_world_base}};
+  odometry->initialize(truth.front().pose, 0.0);
+
+  LioEvalResult result;
+  std::vector<Pose3> est_ends, true_ends;
+  std::vector<double> frame_ms;
+  double sum_sq = 0.0, max_error = 0.0, deskew_sum = 0.0;
+  std::size_t deskew_n = 0;
+  int divergences = 0;
+  lio::OdometryCounters counters;
+  ProgressBar bar(fmt::format("eval lio {} {}", odometry->name(), sc.name), options.progress);
+  Command cmd;
+  while (!sim.done()) {
+    const sim::SensorData& data = sim.advance(cmd);
+    cmd = controller->step(data);
+    // Only the last second of truth is needed to interpolate at this period's times.
+    if (truth.size() > 400) truth.erase(truth.begin(), truth.end() - 200);
+    truth.insert(truth.end(), data.truth_poses.begin(), data.truth_poses.end());
+    const double cpu0 = thread_cpu_ms();
+    for (const auto& s : data.imu) odometry->push_imu(s);
+    std::vector<lio::OdometryFrame> outs;
+    for (const auto& f : data.lidar_frames) outs.push_back(odometry->push_frame(f));
+    const double ms = thread_cpu_ms() - cpu0;
+    if (!outs.empty()) frame_ms.push_back(ms / static_cast<double>(outs.size()));
+
+    for (std::size_t k = 0; k < outs.size(); ++k) {
+      const lio::OdometryFrame& out = outs[k];
+      const PointFrame& frame = data.lidar_frames[k];
+      counters = out.counters;
+      if (out.health == lio::OdometryHealth::kDiverged) ++divergences;
+      if (out.health == lio::OdometryHealth::kInitializing) continue;
+      const Pose3 T_true = perception::pose_at(truth, out.stamp);
+      const double e = (out.T_map_base.t - T_true.t).norm();
+      sum_sq += e * e;
+      max_error = std::max(max_error, e);
+      est_ends.push_back(out.T_map_base);
+      true_ends.push_back(T_true);
+
+      // Deskew: each output point against where the measured point truly was, both relative to
+      // their frame-end base pose.
+      const Pose3 est_end_inv = out.T_map_base.inverse(), true_end_inv = T_true.inverse();
+      double frame_sum = 0.0;
+      for (std::size_t i = 0; i < out.points.size(); ++i) {
+        const LidarPoint& p = frame.points[out.source_index[i]];
+        const Time t = frame.stamp + static_cast<double>(p.dt);
+        const Eigen::Vector3d world = perception::pose_at(truth, t) * T_base_lidar * Eigen::Vector3d(p.x, p.y, p.z);
+        frame_sum += (est_end_inv * out.points[i].cast<double>() - true_end_inv * world).norm();
+      }
+      deskew_sum += frame_sum;
+      deskew_n += out.points.size();
+      result.frames.push_back({out.stamp, e, std::abs(wrap_angle(out.T_map_base.yaw() - T_true.yaw())) * 180.0 / M_PI,
+                               out.points.empty() ? 0.0 : frame_sum / static_cast<double>(out.points.size())});
+    }
+    bar.update(sim.time() / sc.duration, fmt::format("t={:.1f} s", sim.time()));
+  }
+  bar.finish();
+
+  const Rpe rpe = relative_pose_error(est_ends, true_ends);
+  const double n = static_cast<double>(est_ends.size());
+  result.summary = {
+      {"scenario", sc.name},
+      {"odometry", odometry->name()},
+      {"duration_s", sc.duration},
+      {"frames", est_ends.size()},
+      {"divergences", divergences},
+      {"ate_rmse_m", number_or_null(n > 0 ? std::sqrt(sum_sq / n) : NAN)},
+      {"rpe_trans_m_per_10m", number_or_null(rpe.trans)},
+      {"rpe_rot_deg_per_10m", number_or_null(rpe.rot_deg)},
+      {"max_error_m", max_error},
+      {"deskew_error_m", number_or_null(deskew_n > 0 ? deskew_sum / static_cast<double>(deskew_n) : NAN)},
+      {"ms_per_frame_median", percentile(frame_ms, 0.5)},
+      {"ms_per_frame_p99", percentile(frame_ms, 0.99)},
+      {"counters",
+       {{"imu_nonfinite", counters.imu_nonfinite},
+        {"imu_out_of_order", counters.imu_out_of_order},
+        {"imu_gaps", counters.imu_gaps},
+        {"imu_saturated_axes", counters.imu_saturated_axes},
+        {"points_nonfinite", counters.points_nonfinite},
+        {"points_blind", counters.points_blind},
+        {"points_late", counters.points_late},
+        {"rejected_updates", counters.rejected_updates}}}};
+  std::filesystem::create_directories(options.out_dir);
+  result.summary_path = options.out_dir / "lio.json";
+  std::ofstream(result.summary_path) << result.summary.dump(2) << "\n";
+  result.report_path = options.out_dir / "report.html";
+  write_lio_report(result.report_path, result.summary, result.frames);
+  return result;
+}
+
+}  // namespace stepaside::eval
