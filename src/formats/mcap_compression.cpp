@@ -7,12 +7,12 @@
 
 namespace stepaside::formats {
 
-std::string zstd_compress(std::string_view data, int level) {
-  std::string out(ZSTD_compressBound(data.size()), '\0');
-  const std::size_t n = ZSTD_compress(out.data(), out.size(), data.data(), data.size(), level);
+std::string_view zstd_compress(std::string_view data, int level, std::string& buffer) {
+  const std::size_t bound = ZSTD_compressBound(data.size());
+  if (buffer.size() < bound) buffer.resize(bound);
+  const std::size_t n = ZSTD_compress(buffer.data(), buffer.size(), data.data(), data.size(), level);
   if (ZSTD_isError(n)) throw std::runtime_error(fmt::format("zstd compression failed: {}", ZSTD_getErrorName(n)));
-  out.resize(n);
-  return out;
+  return std::string_view(buffer).substr(0, n);
 }
 
 std::string decompress_chunk(std::string_view compression, std::string_view data, std::uint64_t uncompressed_size,

@@ -8,8 +8,10 @@
 
 namespace stepaside::formats {
 
-/// `data` compressed as one zstd frame at `level` (1 = fastest).
-std::string zstd_compress(std::string_view data, int level);
+/// `data` compressed as one zstd frame at `level` (negative levels are faster, 1..19 smaller).
+/// The result is a view into `buffer`, which is grown to the worst case once and then reused
+/// (valid until the next call with the same buffer).
+std::string_view zstd_compress(std::string_view data, int level, std::string& buffer);
 
 /// The chunk records of a Chunk with `compression` ("" or "zstd"), which must decompress to
 /// exactly `uncompressed_size` bytes. Sizes above `max_size` are refused before allocating, so

@@ -116,7 +116,7 @@ McapWriter::~McapWriter() {
 
 void McapWriter::write_out(std::string_view bytes) {
   file_.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  data_crc_.update(bytes);
+  if (config_.data_section_crc) data_crc_.update(bytes);
   offset_ += bytes.size();
 }
 
@@ -184,8 +184,8 @@ void McapWriter::write(std::uint16_t channel_id, std::uint64_t log_time, std::ui
 
 void McapWriter::flush_chunk() {
   if (chunk_.empty()) return;
-  const std::string compressed = config_.compression == "zstd" ? zstd_compress(chunk_, config_.zstd_level) : "";
-  const std::string_view records = config_.compression == "zstd" ? std::string_view(compressed) : chunk_;
+  const std::string_view records =
+      config_.compression == "zstd" ? zstd_compress(chunk_, config_.zstd_level, compressed_) : std::string_view(chunk_);
 
   McapChunkIndex index;
   index.message_start_time = chunk_start_time_;
@@ -195,17 +195,20 @@ void McapWriter::flush_chunk() {
   index.compressed_size = records.size();
   index.uncompressed_size = chunk_.size();
 
+  // The Chunk record's fields, then its records straight from the (compressed) buffer.
   scratch_.clear();
-  index.chunk_length = append_record(scratch_, McapOpcode::kChunk, [&](ByteWriter& w) {
-    w.u64(chunk_start_time_);
-    w.u64(chunk_end_time_);
-    w.u64(chunk_.size());
-    w.u32(crc32(chunk_));
-    w.string(config_.compression);
-    w.u64(records.size());
-    w.bytes(records);
-  });
+  ByteWriter head(scratch_);
+  head.u8(static_cast<std::uint8_t>(McapOpcode::kChunk));
+  head.u64(8 + 8 + 8 + 4 + 4 + config_.compression.size() + 8 + records.size());
+  head.u64(chunk_start_time_);
+  head.u64(chunk_end_time_);
+  head.u64(chunk_.size());
+  head.u32(crc32(chunk_));
+  head.string(config_.compression);
+  head.u64(records.size());
+  index.chunk_length = scratch_.size() + records.size();
   write_out(scratch_);
+  write_out(records);
 
   // One MessageIndex per channel with messages in this chunk, right after it (ascending ids).
   scratch_.clear();
@@ -235,7 +238,8 @@ void McapWriter::close() {
   flush_chunk();
 
   scratch_.clear();
-  append_record(scratch_, McapOpcode::kDataEnd, [&](ByteWriter& w) { w.u32(data_crc_.value()); });
+  append_record(scratch_, McapOpcode::kDataEnd,
+                [&](ByteWriter& w) { w.u32(config_.data_section_crc ? data_crc_.value() : 0); });  // 0: none
   write_out(scratch_);
 
   // Summary: each record type in its own group, with a SummaryOffset per group. Channels come

@@ -30,13 +30,16 @@ struct McapWriterConfig {
   std::string compression = "zstd";
   int zstd_level = 1;
   int chunk_size = 4 << 20;
+  bool data_section_crc = true;
   std::string profile;
 
   template <class V>
   void visit(V& v) {
     v("compression", compression, "chunk compression: 'zstd' or '' (none)");
-    v("zstd_level", zstd_level, "zstd level, 1 (fastest) .. 19");
+    v("zstd_level", zstd_level, "zstd level: negative = faster and larger (down to -7 is useful), 1 .. 19 = smaller");
     v("chunk_size", chunk_size, "uncompressed bytes of messages after which a chunk is closed");
+    v("data_section_crc", data_section_crc,
+      "also checksum the whole data section in DataEnd (one more pass over every byte; each chunk has its own CRC)");
     v("profile", profile, "MCAP profile in the Header ('' when JSON and CDR channels are mixed; 'ros2' needs all CDR)");
   }
 };
@@ -90,6 +93,7 @@ class McapWriter {
   std::uint64_t chunk_start_time_ = 0, chunk_end_time_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_message_index_;
   std::string scratch_;
+  std::string compressed_;  ///< reused across chunks
 };
 
 }  // namespace stepaside::formats

@@ -101,6 +101,23 @@ TEST_F(McapTest, LinearReadSeesTheSameMessagesInFileOrder) {
   }
 }
 
+TEST_F(McapTest, WithoutDataSectionCrcDataEndSaysNone) {
+  McapWriterConfig config;
+  config.data_section_crc = false;
+  config.zstd_level = -3;
+  const std::string f = slurp(write_sample(dir_ / "n.mcap", config));
+  const McapReader probe(f, "n.mcap");
+  // DataEnd (opcode, length 4, crc) sits right before the summary.
+  const std::uint64_t data_end = probe.summary_offsets().at(static_cast<std::uint8_t>(McapOpcode::kSchema)).first - 13;
+  ASSERT_EQ(static_cast<std::uint8_t>(f[data_end]), static_cast<std::uint8_t>(McapOpcode::kDataEnd));
+  std::uint32_t crc = 1;
+  std::memcpy(&crc, f.data() + data_end + 9, 4);
+  EXPECT_EQ(crc, 0u);
+  McapReader r(f, "n.mcap");
+  EXPECT_EQ(r.read_linear([](const McapMessageView&) {}), 21u);
+  EXPECT_EQ(read_all(r).size(), 21u);  // chunk CRCs are still there and checked
+}
+
 TEST_F(McapTest, AnEmptyFileIsValidAndHasNoMessages) {
   {
     McapWriter w(dir_ / "e.mcap");
