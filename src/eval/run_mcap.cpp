@@ -44,8 +44,10 @@ fg::Color person_color(std::int32_t id) {
   return {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 0.6};
 }
 
-// x, y, z FLOAT32 and red, green, blue, alpha UINT8: 16 bytes a point.
-fg::PointCloud coloured_points(const PointFrame& frame, const std::string& frame_id, int stride) {
+// x, y, z FLOAT32 and red, green, blue, alpha UINT8: 16 bytes a point. People's points are all
+// kept; the static world, which PointCloud2 carries in full anyway, is thinned to every
+// `static_stride`-th point (it is most of the bytes a run writes).
+fg::PointCloud coloured_points(const PointFrame& frame, const std::string& frame_id, int static_stride) {
   fg::PointCloud pc;
   pc.stamp = frame.stamp;
   pc.frame_id = frame_id;
@@ -54,17 +56,20 @@ fg::PointCloud coloured_points(const PointFrame& frame, const std::string& frame
                {"z", 8, fg::PackedElementField::kFloat32},   {"red", 12, fg::PackedElementField::kUint8},
                {"green", 13, fg::PackedElementField::kUint8}, {"blue", 14, fg::PackedElementField::kUint8},
                {"alpha", 15, fg::PackedElementField::kUint8}};
-  const std::size_t step = static_cast<std::size_t>(std::max(1, stride));
-  pc.data.resize((frame.points.size() + step - 1) / step * 16);
+  const std::size_t step = static_cast<std::size_t>(std::max(1, static_stride));
+  pc.data.resize(frame.points.size() * 16);
   char* p = pc.data.data();
-  for (std::size_t i = 0; i < frame.points.size(); i += step, p += 16) {
-    const LidarPoint& q = frame.points[i];
+  std::size_t static_seen = 0;
+  for (const LidarPoint& q : frame.points) {
+    if (q.label == kLabelStatic && static_seen++ % step != 0) continue;
     std::memcpy(p, &q.x, 4);
     std::memcpy(p + 4, &q.y, 4);
     std::memcpy(p + 8, &q.z, 4);
     const auto c = label_color(q.label);
     std::memcpy(p + 12, c.data(), 4);
+    p += 16;
   }
+  pc.data.resize(static_cast<std::size_t>(p - pc.data.data()));
   return pc;
 }
 
@@ -129,7 +134,7 @@ void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data) 
       continue;
     }
     write(ch_.lidar, f.stamp, ros2::encode(ros2::to_point_cloud2(f, config_.lidar_frame)));
-    write(ch_.points, f.stamp, fg::to_json(coloured_points(f, config_.lidar_frame, config_.point_cloud_stride)));
+    write(ch_.points, f.stamp, fg::to_json(coloured_points(f, config_.lidar_frame, config_.static_point_stride)));
   }
   for (const auto& s : data.imu) {
     if (!valid_time(s.stamp)) {

@@ -12,6 +12,7 @@
 //                                                                base_link -> LiDAR / IMU once
 //   /people                json foxglove.SceneUpdate             true people: body, id, velocity
 //   /lidar/points          json foxglove.PointCloud              the LiDAR frame coloured by label
+//                                                                (static points thinned, see config)
 //   /map                   json foxglove.Grid                    the static footprint, once
 //
 // Log times are the simulator's (ns from its epoch). Messages whose time is not finite and
@@ -35,8 +36,16 @@ struct RunMcapConfig {
   std::string base_frame = "base_link";
   std::string lidar_frame = "livox_frame";
   std::string imu_frame = "livox_imu";
-  int point_cloud_stride = 1;
-  formats::McapWriterConfig mcap;
+  int static_point_stride = 4;
+  /// A run writes ~7 MB per simulated second (two copies of every LiDAR point), so the fast end:
+  /// zstd level -3 (about 0.75 of the raw size here, against 0.66 at level 1 for twice the CPU)
+  /// and no data section CRC (every chunk still has its own).
+  formats::McapWriterConfig mcap = [] {
+    formats::McapWriterConfig c;
+    c.zstd_level = -3;
+    c.data_section_crc = false;
+    return c;
+  }();
 
   template <class V>
   void visit(V& v) {
@@ -46,7 +55,8 @@ struct RunMcapConfig {
     v("base_frame", base_frame, "robot base frame");
     v("lidar_frame", lidar_frame, "LiDAR frame (the Livox driver's frame_id)");
     v("imu_frame", imu_frame, "IMU frame");
-    v("point_cloud_stride", point_cloud_stride, "keep every n-th point in the coloured foxglove.PointCloud (1 = all)");
+    v("static_point_stride", static_point_stride,
+      "coloured foxglove.PointCloud: every point not on the static world, and every n-th static one (1 = all)");
     v("mcap", mcap, "MCAP writer settings");
   }
 };
