@@ -32,7 +32,7 @@ void run_eval_perception(const EvalPerceptionArgs& args) {
   if (args.config) formats::read_config(formats::YamlNode::load_file(*args.config), config);
   if (args.kitti) {
     if (!args.poses) throw CLI::ValidationError("--kitti", "needs --poses FILE");
-    const auto scans = eval::read_kitti_sequence(*args.kitti, *args.poses);
+    const auto scans = perception::read_kitti_sequence(*args.kitti, *args.poses);
     const eval::PerceptionEvalResult r = eval::run_kitti_perception_eval(scans, args.out, config);
     fmt::print("{}: {} scans, {} confirmed (all false: static scene)\n", args.kitti->string(), scans.size(),
                r.details["confirmed_tracks"].dump());

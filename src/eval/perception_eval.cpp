@@ -4,16 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 #include "eval/perception_report.hpp"
 #include "eval/sim_run.hpp"
-#include "formats/format_error.hpp"
 #include "lio/make_odometry.hpp"
 #include "perception/assignment.hpp"
 #include "sim/simulator.hpp"
@@ -54,6 +51,7 @@ struct PersonScore {
   double first_moving_in_view = std::numeric_limits<double>::quiet_NaN();
   double first_paired = std::numeric_limits<double>::quiet_NaN();
   int frames_moving_in_view = 0, frames_paired = 0;
+  double velocity_sq_sum = 0.0, worst_velocity_error = 0.0, worst_velocity_error_t = 0.0;
 };
 
 struct TrackScore {
@@ -126,7 +124,13 @@ class Scorer {
       if (std::isnan(s.first_paired)) s.first_paired = t;
       if (s.last_track != 0 && s.last_track != tr.id) ++s.id_switches;
       s.last_track = tr.id;
-      velocity_sq_.push_back((tr.velocity() - p.velocity).squaredNorm());
+      const double e2 = (tr.velocity() - p.velocity).squaredNorm();
+      velocity_sq_.push_back(e2);
+      s.velocity_sq_sum += e2;
+      if (e2 > s.worst_velocity_error * s.worst_velocity_error) {
+        s.worst_velocity_error = std::sqrt(e2);
+        s.worst_velocity_error_t = t;
+      }
     }
     for (std::size_t b = 0; b < seen.size(); ++b) {
       TrackScore& ts = tracks_[seen[b]->id];
@@ -175,7 +179,10 @@ class Scorer {
                         {"frames_paired", s.frames_paired},
                         {"id_switches", s.id_switches},
                         {"first_moving_in_view_s", number_or_null(s.first_moving_in_view)},
-                        {"first_paired_s", number_or_null(s.first_paired)}});
+                        {"first_paired_s", number_or_null(s.first_paired)},
+                        {"velocity_rmse_mps", number_or_null(s.frames_paired > 0 ? std::sqrt(s.velocity_sq_sum / s.frames_paired) : std::nan(""))},
+                        {"worst_velocity_error_mps", s.worst_velocity_error},
+                        {"worst_velocity_error_at_s", s.worst_velocity_error_t}});
     int false_tracks = 0;
     for (const auto& [id, ts] : tracks_) false_tracks += 2 * ts.frames_paired < ts.frames_seen;
     return {{"frames_scored", frames_},
@@ -279,66 +286,14 @@ PerceptionEvalResult run_perception_eval(const sim::Scenario& scenario, const st
   return r;
 }
 
-std::vector<PosedScan> read_kitti_sequence(const std::filesystem::path& dir, const std::filesystem::path& poses) {
-  std::vector<std::filesystem::path> files;
-  if (!std::filesystem::is_directory(dir)) throw formats::FormatError(fmt::format("{}: not a directory", dir.string()));
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".bin") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw formats::FormatError(fmt::format("{}: no .bin scans", dir.string()));
-
-  std::ifstream pose_in(poses);
-  if (!pose_in) throw formats::FormatError(fmt::format("{}: cannot open", poses.string()));
-  std::vector<Pose3> pose_list;
-  std::string line;
-  for (int n = 1; std::getline(pose_in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(line);
-    double m[12];
-    for (double& v : m)
-      if (!(fields >> v) || !std::isfinite(v))
-        throw formats::FormatError(fmt::format("{}:{}: expected 12 finite numbers (a 3x4 pose)", poses.string(), n));
-    std::string rest;
-    if (fields >> rest) throw formats::FormatError(fmt::format("{}:{}: more than 12 numbers", poses.string(), n));
-    Eigen::Matrix3d R;
-    R << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
-    if (!(std::abs(R.determinant() - 1.0) < 1e-3 && (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-3))
-      throw formats::FormatError(fmt::format("{}:{}: the 3x3 part is not a rotation", poses.string(), n));
-    pose_list.emplace_back(R, Eigen::Vector3d(m[3], m[7], m[11]));
-  }
-  if (pose_list.size() != files.size())
-    throw formats::FormatError(fmt::format("{}: {} poses for {} scans in {}", poses.string(), pose_list.size(),
-                                           files.size(), dir.string()));
-
-  std::vector<PosedScan> scans;
-  for (std::size_t k = 0; k < files.size(); ++k) {
-    std::ifstream in(files[k], std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in.good() && !in.eof()) throw formats::FormatError(fmt::format("{}: cannot read", files[k].string()));
-    if (bytes.size() % 16 != 0)
-      throw formats::FormatError(
-          fmt::format("{}: {} bytes is not a whole number of 16-byte points", files[k].string(), bytes.size()));
-    PosedScan scan;
-    scan.T_world_sensor = pose_list[k];
-    scan.points.resize(bytes.size() / 16);
-    for (std::size_t i = 0; i < scan.points.size(); ++i) {
-      float xyz[3];
-      std::memcpy(xyz, bytes.data() + 16 * i, sizeof xyz);
-      scan.points[i] = Eigen::Vector3f(xyz[0], xyz[1], xyz[2]);
-    }
-    scans.push_back(std::move(scan));
-  }
-  return scans;
-}
-
-PerceptionEvalResult run_kitti_perception_eval(const std::vector<PosedScan>& scans, const std::filesystem::path& out_dir,
+PerceptionEvalResult run_kitti_perception_eval(const std::vector<perception::PosedScan>& scans, const std::filesystem::path& out_dir,
                                                const perception::PerceptionConfig& perception) {
   constexpr double kPeriod = 0.1;  // s, KITTI's Velodyne
   perception::PerceptionStep step(perception);
   std::vector<double> ms, dynamic;
   std::map<int, int> confirmed;  // track id -> frames
   for (std::size_t k = 0; k < scans.size(); ++k) {
-    const PosedScan& s = scans[k];
+    const perception::PosedScan& s = scans[k];
     perception::PosedCloud cloud;
     cloud.points.reserve(s.points.size());
     const Eigen::Matrix3f R = s.T_world_sensor.rotation().cast<float>();

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "perception/kitti_sequence.hpp"
 #include "perception/perception_step.hpp"
 #include "sim/scenario.hpp"
 
@@ -68,22 +69,11 @@ PerceptionEvalResult run_perception_eval(const sim::Scenario& scenario, const st
                                          const perception::PerceptionConfig& perception = {},
                                          const PerceptionEvalConfig& config = {});
 
-/// A scan of a sequence: points in the sensor frame and the sensor pose in the sequence frame.
-struct PosedScan {
-  std::vector<Eigen::Vector3f> points;
-  Pose3 T_world_sensor;
-};
-
-/// Reads `dir`'s *.bin KITTI velodyne scans in name order (float32 x y z reflectance) and the
-/// KITTI-format pose file (one 3x4 row-major matrix per line, one line per scan). Throws
-/// formats::FormatError on a malformed file or a count mismatch.
-std::vector<PosedScan> read_kitti_sequence(const std::filesystem::path& dir, const std::filesystem::path& poses);
-
 /// Runs the perception step over the scans (10 Hz, each scan placed with its one pose: KITTI
 /// scans are not deskewed) and writes out_dir/perception.json with the figures that apply to a
 /// static scene without labels: false_tracks_per_min (every confirmed track is false),
 /// dynamic_points_per_scan, ms_per_frame_median, ms_per_frame_p99.
-PerceptionEvalResult run_kitti_perception_eval(const std::vector<PosedScan>& scans,
+PerceptionEvalResult run_kitti_perception_eval(const std::vector<perception::PosedScan>& scans,
                                                const std::filesystem::path& out_dir,
                                                const perception::PerceptionConfig& perception = {});
 
