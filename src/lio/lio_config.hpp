@@ -125,11 +125,11 @@ struct LioConfig {
   StaticInitConfig init;
   HealthConfig health;
   InitialUncertainty initial;
-  VoxelHashMapConfig map{.voxel_size = 0.5, .max_points_per_voxel = 20, .min_point_spacing = 0.1,
+  VoxelHashMapConfig map{.voxel_size = 0.5, .max_points_per_voxel = 20, .min_point_spacing = 0.2,
                          .nearby_type = 6, .max_voxels = 100000};
   double map_radius = 40.0;
   double blind = 0.3;
-  double scan_leaf_size = 0.3;
+  double scan_leaf_size = 0.5;
   double lidar_meas_cov = 0.01;
   double gyro_bias_noise = 1e-4;
   double accel_bias_noise = 1e-4;

@@ -17,7 +17,10 @@ std::optional<Plane> fit_plane(const std::vector<Neighbor>& neighbors, double pl
   }
   // Eigenvalues ascending: the first eigenvector is the normal. If the middle eigenvalue is tiny
   // too the points lie on a line, which any plane through that line fits: no usable normal.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  // The closed-form 3x3 solver: several times faster than the iterative one, and exact enough
+  // for the smallest eigenvector whenever it is well separated, which the checks below require.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(scatter);
   const Eigen::Vector3d lambda = eig.eigenvalues();
   if (!(lambda(1) > 1e-6 * lambda(2))) return std::nullopt;
   Plane plane;

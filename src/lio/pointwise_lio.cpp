@@ -266,12 +266,6 @@ int PointwiseLio::update_points(const FramePoints& pts, const std::vector<std::s
   return static_cast<int>(matches_.size());
 }
 
-Pose3 PointwiseLio::imu_pose_at(std::size_t k, Time t) const {
-  const State& s = snapshots_[k];
-  const double dt = t - s.t;
-  return {s.q * so3_exp(s.w * dt), s.p + s.v * dt};
-}
-
 OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   OdometryFrame out;
   if (!initialized_) {
@@ -344,21 +338,46 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
     last_healthy_ = x_;
   }
 
-  // Every kept point deskewed with the state at its own time.
-  const auto T_map_lidar_at = [&](Time t) {
-    const auto it = std::upper_bound(snapshots_.begin(), snapshots_.end(), t,
-                                     [](Time v, const State& s) { return v < s.t; });
-    const std::size_t k = it == snapshots_.begin() ? 0 : static_cast<std::size_t>(it - snapshots_.begin()) - 1;
-    return imu_pose_at(k, t) * T_imu_lidar_;
+  // Every kept point deskewed with the state at its own time: the last snapshot before it,
+  // carried on at constant w and v. Within a millisecond w dt is a few milliradians, so the
+  // first-order rotation I + [w dt]x is exact to well below a millimetre.
+  std::vector<Eigen::Matrix3d> rotations(snapshots_.size());
+  for (std::size_t k = 0; k < snapshots_.size(); ++k) rotations[k] = snapshots_[k].q.toRotationMatrix();
+  std::size_t cursor = 0;
+  const auto snapshot_before = [&](Time t) {
+    // Points come nearly in time order: step the cursor, search only when it jumps.
+    if (!(snapshots_[cursor].t <= t && (cursor + 1 == snapshots_.size() || t < snapshots_[cursor + 1].t))) {
+      const auto it = std::upper_bound(snapshots_.begin(), snapshots_.end(), t,
+                                       [](Time v, const State& s) { return v < s.t; });
+      cursor = it == snapshots_.begin() ? 0 : static_cast<std::size_t>(it - snapshots_.begin()) - 1;
+    }
+    return cursor;
   };
-  place_points(pts, T_map_lidar_at, out);
+  const auto deskew = [&](std::size_t j, Eigen::Vector3d* origin) {
+    const std::size_t k = snapshot_before(pts.time[j]);
+    const State& s = snapshots_[k];
+    const double dt = pts.time[j] - s.t;
+    const Eigen::Vector3d w_dt = s.w * dt, p_imu = T_imu_lidar_ * pts.lidar[j];
+    const Eigen::Vector3d shift = s.p + s.v * dt;
+    if (origin) *origin = rotations[k] * (T_imu_lidar_.t + w_dt.cross(T_imu_lidar_.t)) + shift;
+    return Eigen::Vector3d(rotations[k] * (p_imu + w_dt.cross(p_imu)) + shift);
+  };
+  out.points.resize(pts.size());
+  out.origins.resize(pts.size());
+  out.source_index = pts.index;
+  out.labels = pts.label;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    Eigen::Vector3d origin;
+    out.points[j] = deskew(j, &origin).cast<float>();
+    out.origins[j] = origin.cast<float>();
+  }
 
   // Map update with the deskewed update points, then the radius trim (only every few metres:
   // it walks the whole map).
   if (out.health == OdometryHealth::kTracking) {
     std::vector<Eigen::Vector3d> add;
     add.reserve(selected.size());
-    for (const std::size_t j : selected) add.push_back(T_map_lidar_at(pts.time[j]) * pts.lidar[j]);
+    for (const std::size_t j : selected) add.push_back(deskew(j, nullptr));
     map_.insert(add);
     if ((x_.p - last_trim_center_).norm() > 0.1 * config_.map_radius) {
       map_.remove_far(x_.p, config_.map_radius);

@@ -80,7 +80,6 @@ class PointwiseLio final : public Odometry {
   /// matched count and adds their |residual| to `abs_residual_sum`.
   int update_points(const FramePoints& pts, const std::vector<std::size_t>& group, double& abs_residual_sum);
   void commit(const State& s, const Cov& P);
-  Pose3 imu_pose_at(std::size_t snapshot, Time t) const;
 
   LioConfig config_;
   Pose3 T_imu_lidar_, T_imu_base_;
