@@ -14,7 +14,6 @@ void add_defaults_command(CLI::App& app);  // stepaside defaults
 CLI::App& eval_command(CLI::App& app);
 void add_eval_prediction_command(CLI::App& app);  // stepaside eval prediction
 void add_eval_perception_command(CLI::App& app);  // stepaside eval perception
-void add_eval_perception_command(CLI::App& app);  // stepaside eval perception
 void add_eval_retreat_command(CLI::App& app);     // stepaside eval retreat
 void add_eval_lio_command(CLI::App& app);         // stepaside eval lio
 

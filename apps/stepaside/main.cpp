@@ -17,7 +17,6 @@ int main(int argc, char** argv) {
   stepaside::cli::add_defaults_command(app);
   stepaside::cli::add_eval_prediction_command(app);
   stepaside::cli::add_eval_perception_command(app);
-  stepaside::cli::add_eval_perception_command(app);
   stepaside::cli::add_eval_retreat_command(app);
   stepaside::cli::add_eval_lio_command(app);
   try {

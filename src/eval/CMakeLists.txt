@@ -10,4 +10,4 @@ add_custom_command(OUTPUT ${report_source}
 
 stepaside_library(stepaside_eval
   SOURCES ${sources} ${report_source}
-  DEPS stepaside_sim stepaside_formats stepaside_lio stepaside_perception stepaside_prediction stepaside_planning stepaside_behavior spdlog::spdlog)
+  DEPS stepaside_sim stepaside_formats stepaside_lio stepaside_perception stepaside_prediction stepaside_planning stepaside_behavior stepaside_pipeline spdlog::spdlog)

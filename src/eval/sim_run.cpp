@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "eval/pipeline_controller.hpp"
 #include "eval/progress.hpp"
 #include "eval/run_metrics.hpp"
 #include "eval/run_report.hpp"
@@ -16,7 +17,7 @@
 
 namespace stepaside::eval {
 
-std::vector<std::string> controller_names() { return {"passive", "waypoints"}; }
+std::vector<std::string> controller_names() { return {"passive", "waypoints", "proactive", "conventional"}; }
 
 std::unique_ptr<sim::Controller> make_controller(const std::string& name, const sim::Scenario& scenario) {
   if (name == "passive") return std::make_unique<sim::PassiveController>();
@@ -27,6 +28,11 @@ std::unique_ptr<sim::Controller> make_controller(const std::string& name, const 
       throw std::invalid_argument(fmt::format("{}: the waypoints controller needs robot.path or a goal task",
                                               scenario.file.string()));
     return std::make_unique<sim::WaypointsController>(path, scenario.robot.loop_path, scenario.waypoints);
+  }
+  if (name == "proactive" || name == "conventional") {
+    pipeline::PipelineConfig config;
+    config.strategy = name;
+    return std::make_unique<PipelineController>(name, config, scenario);
   }
   throw std::invalid_argument(fmt::format("unknown controller '{}' (available: {})", name,
                                           fmt::join(controller_names(), ", ")));
@@ -157,6 +163,16 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
                           {"where", {c.where.x(), c.where.y()}}});
 
   traces.collisions = sim.collisions().size();
+  nlohmann::json transitions = nlohmann::json::array();
+  if (const auto* pc = dynamic_cast<const PipelineController*>(controller.get())) {
+    traces.transitions = pc->pipeline().behavior().transitions();
+    for (const behavior::Transition& tr : traces.transitions)
+      transitions.push_back({{"t", tr.t},
+                             {"from", behavior::to_string(tr.from)},
+                             {"to", behavior::to_string(tr.to)},
+                             {"reason", tr.reason},
+                             {"time_to_conflict_s", tr.time_to_conflict ? nlohmann::json(*tr.time_to_conflict) : nlohmann::json()}});
+  }
   traces.run_outcomes = outcomes(final_people);
   traces.counterfactual = cf.trace;
   traces.counterfactual_outcomes = outcomes(cf.final_states);
@@ -172,7 +188,8 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
                     {"collision_events", collisions},
                     {"min_person_clearance_m", number_or_null(sim.min_person_clearance())},
                     {"people", people},
-                    {"metrics", compute_metrics(traces)}};
+                    {"metrics", compute_metrics(traces)},
+                    {"behaviour_transitions", transitions}};
   std::filesystem::create_directories(options.out_dir);
   result.summary_path = options.out_dir / "summary.json";
   std::ofstream(result.summary_path) << result.summary.dump(2) << "\n";

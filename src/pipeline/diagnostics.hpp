@@ -1,0 +1,55 @@
+#pragma once
+// What one Pipeline cycle decided and why: everything the run report, the MCAP log and the
+// benchmark read. Plain values, copied out of the stages.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "behavior/conflict_manager.hpp"
+#include "core/command.hpp"
+#include "core/pose.hpp"
+#include "planning/avoidance_point_selector.hpp"
+#include "prediction/conflict_risk.hpp"
+
+namespace stepaside::pipeline {
+
+struct TrackDiagnostics {
+  prediction::TrackId id = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< filtered, now, m
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  ///< m/s
+  std::vector<perception::PositionPrediction> horizon;  ///< the predicted path with covariance
+  std::optional<prediction::TrackConflict> conflict;    ///< the risk test's view of it
+};
+
+/// Wall-clock time of each stage in this cycle, ms.
+struct StageTimings {
+  double odometry = 0.0, perception = 0.0, prediction = 0.0, avoidance = 0.0, planning = 0.0, total = 0.0;
+};
+
+struct CycleDiagnostics {
+  Time t = 0.0;
+  Pose2 robot;
+  Command command;
+  std::string stop_reason;  ///< non-empty when the command is a safety stop (stale sensor, no pose)
+  behavior::State state = behavior::State::kIdle;
+  std::optional<Pose2> target;  ///< what the local planner drove to
+
+  std::vector<TrackDiagnostics> tracks;
+  bool risk = false;
+  std::optional<double> time_to_conflict;  ///< s, of the most urgent risky track
+
+  /// The avoidance stage ran this cycle (risk, or still avoiding): its candidates and choice.
+  std::optional<planning::AvoidanceChoice> avoidance;
+  Eigen::Vector2d field_goal = Eigen::Vector2d::Zero();  ///< x_g of equation 6, when it ran
+
+  std::vector<Eigen::Vector2d> global_path;
+  std::vector<Pose2> band;         ///< the chosen band's poses
+  std::vector<double> band_times;  ///< s after t, per pose
+  std::string planner_status;
+  std::string planner_message;
+
+  StageTimings timings;
+};
+
+}  // namespace stepaside::pipeline

@@ -1,0 +1,354 @@
+#include "pipeline/pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "perception/posed_cloud.hpp"
+#include "prediction/predicted_person.hpp"
+
+namespace stepaside::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void require_positive(double value, const char* name) {
+  if (!std::isfinite(value) || value <= 0.0)
+    throw std::invalid_argument(fmt::format("pipeline: {} must be finite and > 0 (got {})", name, value));
+}
+
+Pose2 planar(const Pose3& T) {
+  const Eigen::Vector3d x_axis = T.rotation().col(0);
+  return {T.t.head<2>(), std::atan2(x_axis.y(), x_axis.x())};
+}
+
+// Distance along a polyline from its start to the point nearest p.
+std::size_t nearest_segment(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p) {
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d ab = path[i + 1] - path[i];
+    const double s = ab.squaredNorm() > 0 ? std::clamp((p - path[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double d = (path[i] + s * ab - p).norm();
+    if (d < best_d) best_d = d, best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+void validate(const PipelineConfig& c) {
+  if (c.perception != "truth")
+    throw std::invalid_argument(fmt::format("pipeline: perception must be truth (got '{}')", c.perception));
+  if (c.strategy != "proactive" && c.strategy != "conventional")
+    throw std::invalid_argument(
+        fmt::format("pipeline: strategy must be proactive or conventional (got '{}')", c.strategy));
+  require_positive(c.sensor_timeout, "sensor_timeout");
+  require_positive(c.track_timeout, "track_timeout");
+  require_positive(c.replan_period, "replan_period");
+  require_positive(c.nominal_speed, "nominal_speed");
+  require_positive(c.came_from_length, "came_from_length");
+  require_positive(c.local_goal_distance, "local_goal_distance");
+}
+
+Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
+    : config_((validate(config), config)),
+      watchdog_({"odometry", "lidar"}, config.sensor_timeout),
+      predictor_(config.prediction),
+      risk_(config.risk),
+      static_costmap_(config.costmap),
+      avoidance_costmap_(config.costmap),
+      field_(config.potential_field),
+      selector_(config.avoidance_point),
+      teb_(config.teb),
+      behavior_(config.behavior),
+      proactive_(config.strategy == "proactive") {
+  if (known_map) {
+    known_map_ = *known_map;
+    global_planner_ = std::make_unique<planning::GlobalPlanner>(*known_map_, config.global_planner);
+  }
+}
+
+Pipeline::~Pipeline() = default;
+
+void Pipeline::set_task(const Task& task, Time t) {
+  behavior_.set_task(task, t);
+  global_path_.clear();
+  global_goal_.reset();
+  previous_avoidance_point_.reset();
+}
+
+void Pipeline::push_imu(const ImuSample&) {
+  // Truth perception takes the pose from push_odometry; the IMU drives the LIO of `full` mode.
+}
+
+void Pipeline::push_points(const PointFrame& frame) {
+  if (!std::isfinite(frame.stamp)) return;
+  watchdog_.feed("lidar", frame.stamp);
+  last_frame_ = frame;
+}
+
+void Pipeline::push_odometry(const OdometrySample& o) {
+  const bool finite = std::isfinite(o.t) && o.T_map_base.t.allFinite() && o.T_map_base.q.coeffs().allFinite() &&
+                      std::isfinite(o.velocity.vx) && std::isfinite(o.velocity.vy) && std::isfinite(o.velocity.wz);
+  if (!finite || (!odometry_history_.empty() && o.t <= odometry_history_.back().t)) return;
+  watchdog_.feed("odometry", o.t);
+  odometry_history_.push_back({o.t, o.T_map_base});
+  while (odometry_history_.size() > 2 && odometry_history_.front().t < o.t - 1.0) odometry_history_.pop_front();
+  velocity_ = o.velocity;
+}
+
+void Pipeline::push_people(Time t, std::span<const ObservedPerson> people) {
+  pending_people_.emplace_back(t, std::vector<ObservedPerson>(people.begin(), people.end()));
+}
+
+void Pipeline::update_tracks(Time t) {
+  for (const auto& [stamp, people] : pending_people_)
+    for (const ObservedPerson& p : people)
+      if (prediction::accepted(predictor_.update(p.id, stamp, p.position))) last_seen_[p.id] = stamp;
+  pending_people_.clear();
+  for (auto it = last_seen_.begin(); it != last_seen_.end();) {
+    if (t - it->second > config_.track_timeout) {
+      predictor_.drop(it->first);
+      it = last_seen_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::vector<StampedPose> Pipeline::robot_future(Time t, const Pose2& robot) const {
+  // Navigating: the robot walks its global path at the nominal speed (ConflictRisk's "planned
+  // path with its timing"); otherwise it holds its pose.
+  const Pose3 here = Pose3::from_pose2(robot);
+  if (!(behavior_.state() == behavior::State::kNavigating) || global_path_.size() < 2) return {{t, here}};
+  std::vector<StampedPose> future{{t, here}};
+  const double step = config_.prediction.horizon_step;
+  const double horizon = config_.prediction.horizon;
+  std::size_t seg = nearest_segment(global_path_, robot.t);
+  Eigen::Vector2d p = robot.t;
+  for (double tau = step; tau <= horizon + 1e-9; tau += step) {
+    double remaining = config_.nominal_speed * step;
+    while (remaining > 0.0 && seg + 1 < global_path_.size()) {
+      const Eigen::Vector2d to_next = global_path_[seg + 1] - p;
+      if (to_next.norm() > remaining) {
+        p += remaining * to_next.normalized();
+        remaining = 0.0;
+      } else {
+        p = global_path_[seg + 1];
+        remaining -= to_next.norm();
+        ++seg;
+      }
+    }
+    future.push_back({t + tau, Pose3::from_pose2(Pose2(p, robot.yaw))});
+  }
+  return future;
+}
+
+void Pipeline::update_static_points() {
+  // The last LiDAR frame's static points (truth perception: by their ground-truth label), each
+  // placed with the base pose at its own time: the obstacles the known map does not have.
+  static_points_.clear();
+  if (!last_frame_ || odometry_history_.empty()) return;
+  const std::vector<StampedPose> trajectory(odometry_history_.begin(), odometry_history_.end());
+  const Pose3 T_base_lidar = config_.lio.extrinsics.T_base_lidar();
+  const double reach = 0.5 * config_.costmap.size * std::sqrt(2.0);
+  for (const LidarPoint& pt : last_frame_->points) {
+    if (pt.label != kLabelStatic) continue;
+    const Eigen::Vector3d p_lidar(pt.x, pt.y, pt.z);
+    if (!p_lidar.allFinite() || p_lidar.norm() > reach) continue;
+    const Pose3 T_map_lidar = perception::pose_at(trajectory, last_frame_->stamp + pt.dt) * T_base_lidar;
+    static_points_.push_back(T_map_lidar * p_lidar);
+  }
+  last_frame_.reset();  // placed once; the costmaps keep using these until the next frame
+}
+
+void Pipeline::record_came_from(const Pose2& robot) {
+  if (!came_from_.empty() && (came_from_.back() - robot.t).norm() < 0.1) return;
+  came_from_.push_back(robot.t);
+  double length = 0.0;
+  std::size_t keep_from = came_from_.size() - 1;
+  while (keep_from > 0 && length < config_.came_from_length) {
+    length += (came_from_[keep_from] - came_from_[keep_from - 1]).norm();
+    --keep_from;
+  }
+  came_from_.erase(came_from_.begin(), came_from_.begin() + static_cast<std::ptrdiff_t>(keep_from));
+}
+
+void Pipeline::select_avoidance_point(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+                                      behavior::BehaviorInput& input) {
+  const std::vector<prediction::PredictedPerson> people = prediction::predicted_people(predictor_, ids, t);
+  avoidance_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, static_points_, people);
+  field_.compute(avoidance_costmap_, people);
+  planning::AvoidanceRequest request;
+  request.robot = robot.t;
+  request.previous_point = previous_avoidance_point_;
+  request.came_from = came_from_;
+  request.people = people;
+  planning::AvoidanceChoice choice = selector_.select(avoidance_costmap_, field_, request);
+  previous_avoidance_point_ = choice.point;
+  // The robot walks there without turning: backward or sideways is free (section IV-C).
+  input.avoidance_point = Pose2(choice.point, robot.yaw);
+  diagnostics_.field_goal = field_.goal().position;
+  diagnostics_.avoidance = std::move(choice);
+}
+
+void Pipeline::update_global_path(Time t, const Pose2& robot, const Pose2& goal) {
+  const bool new_goal = !global_goal_ || (*global_goal_ - goal.t).norm() > 1e-6;
+  if (!new_goal && !global_path_.empty() && t - global_path_time_ < config_.replan_period) return;
+  global_goal_ = goal.t;
+  global_path_time_ = t;
+  if (!global_planner_) {
+    global_path_ = {robot.t, goal.t};
+    return;
+  }
+  const planning::GlobalPlan plan = global_planner_->plan(robot.t, goal.t);
+  global_path_ = plan.ok() ? plan.path : std::vector<Eigen::Vector2d>{robot.t, goal.t};
+}
+
+Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision,
+                              std::span<const prediction::TrackId> ids) {
+  if (!decision.target) {
+    diagnostics_.planner_status = "hold";
+    diagnostics_.planner_message = "no target yet: holding still";
+    teb_.clear();
+    return {};
+  }
+  const bool follow_path = decision.navigating && decision.state != behavior::State::kAvoiding;
+  if (follow_path)
+    update_global_path(t, robot, *decision.target);
+  else
+    global_path_.clear();
+
+  std::vector<planning::PredictedPerson> people;
+  for (prediction::TrackId id : ids) {
+    planning::PredictedPerson person;
+    if (auto now = predictor_.predict(id, std::max(t, predictor_.find(id)->time()))) person.samples.push_back(*now);
+    for (const auto& s : predictor_.predict_horizon(id, std::max(t, predictor_.find(id)->time())))
+      person.samples.push_back(s);
+    people.push_back(std::move(person));
+  }
+  static_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, static_points_, {});
+
+  planning::TebRequest request;
+  request.now = t;
+  request.start = robot;
+  request.velocity = velocity_;
+  request.goal = *decision.target;
+  // Nothing static within the local map: free space (the distance field would be +inf).
+  if (std::isfinite(static_costmap_.distance_field().distance(robot.t))) request.field = &static_costmap_.distance_field();
+  if (follow_path && global_path_.size() >= 2) {
+    // TEB plans to a local goal on the global path (teb_local_planner's
+    // max_global_plan_lookahead_dist), facing along it, with via-points up to it.
+    std::vector<Eigen::Vector2d> local{robot.t};
+    const std::size_t seg = nearest_segment(global_path_, robot.t);
+    double length = 0.0;
+    for (std::size_t i = seg + 1; i < global_path_.size(); ++i) {
+      const Eigen::Vector2d step = global_path_[i] - local.back();
+      if (length + step.norm() >= config_.local_goal_distance) {
+        local.push_back(local.back() + (config_.local_goal_distance - length) * step.normalized());
+        break;
+      }
+      length += step.norm();
+      local.push_back(global_path_[i]);
+    }
+    const bool at_final = (local.back() - decision.target->t).norm() < 1e-6;
+    if (!at_final && local.size() >= 2) {
+      const Eigen::Vector2d dir = local.back() - local[local.size() - 2];
+      request.goal = Pose2(local.back(), std::atan2(dir.y(), dir.x()));
+    }
+    local_path_ = std::move(local);
+    request.path = local_path_;
+  }
+  request.people = people;
+  const planning::TebResult result = teb_.plan(request);
+  diagnostics_.planner_status = std::string(planning::to_string(result.status));
+  diagnostics_.planner_message = result.message;
+  diagnostics_.global_path = global_path_;
+  if (const planning::TebBand* band = teb_.band()) {
+    for (int i = 0; i < band->size(); ++i) {
+      diagnostics_.band.push_back(band->pose(i));
+      diagnostics_.band_times.push_back(band->time_of(i));
+    }
+  }
+  return result.command;
+}
+
+Command Pipeline::step(Time t) {
+  const auto start = Clock::now();
+  diagnostics_ = CycleDiagnostics{};
+  diagnostics_.t = t;
+  diagnostics_.state = behavior_.state();
+
+  auto stage = Clock::now();
+  update_tracks(t);
+  diagnostics_.timings.perception = ms_since(stage);
+
+  const std::optional<std::string> stale = watchdog_.stale(t);
+  if (stale || odometry_history_.empty()) {
+    diagnostics_.stop_reason = stale ? *stale : "no pose yet: stopped";
+    teb_.clear();
+    diagnostics_.timings.total = ms_since(start);
+    return {};
+  }
+  const Pose2 robot = planar(odometry_history_.back().pose);
+  diagnostics_.robot = robot;
+  record_came_from(robot);
+  update_static_points();
+
+  // Prediction and the conflict test.
+  stage = Clock::now();
+  std::vector<prediction::TrackId> ids;
+  for (const auto& [id, seen] : last_seen_) ids.push_back(id);
+  std::sort(ids.begin(), ids.end());
+  const std::vector<StampedPose> future = robot_future(t, robot);
+  const prediction::ConflictAssessment assessment = risk_.update(t, predictor_, ids, future);
+  behavior::BehaviorInput input{t, robot, proactive_ && assessment.risk, std::nullopt, std::nullopt};
+  for (const prediction::TrackConflict& c : assessment.tracks) {
+    if (c.risk) {
+      const double ttc = std::max(0.0, c.time_of_closest_approach - t);
+      input.time_to_conflict = input.time_to_conflict ? std::min(*input.time_to_conflict, ttc) : ttc;
+    }
+  }
+  for (prediction::TrackId id : ids) {
+    const perception::ConstantVelocityEkf* ekf = predictor_.find(id);
+    TrackDiagnostics td{id, ekf->position(), ekf->velocity(), predictor_.predict_horizon(id, std::max(t, ekf->time())),
+                        std::nullopt};
+    for (const prediction::TrackConflict& c : assessment.tracks)
+      if (c.id == id) td.conflict = c;
+    diagnostics_.tracks.push_back(std::move(td));
+  }
+  diagnostics_.risk = assessment.risk;
+  diagnostics_.time_to_conflict = input.time_to_conflict;
+  diagnostics_.timings.prediction = ms_since(stage);
+
+  // The avoidance point, while a conflict is predicted or the robot is still yielding.
+  stage = Clock::now();
+  if (proactive_ && (input.risk || behavior_.state() == behavior::State::kAvoiding))
+    select_avoidance_point(t, robot, ids, input);
+  else
+    previous_avoidance_point_.reset();
+  diagnostics_.timings.avoidance = ms_since(stage);
+
+  const behavior::BehaviorDecision decision = behavior_.update(input);
+  diagnostics_.state = decision.state;
+  diagnostics_.target = decision.target;
+
+  stage = Clock::now();
+  const Command command = plan_motion(t, robot, decision, ids);
+  diagnostics_.timings.planning = ms_since(stage);
+  diagnostics_.command = command;
+  diagnostics_.timings.total = ms_since(start);
+  return command;
+}
+
+}  // namespace stepaside::pipeline

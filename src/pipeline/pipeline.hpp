@@ -1,0 +1,119 @@
+#pragma once
+// The paper's system as one object (docs/architecture.md, "One control cycle"): sensor data
+// in, a velocity command and full diagnostics out. The simulator loop, offline replay and the
+// ROS 2 node all drive it the same way:
+//
+//   pipeline::Pipeline p(config, &known_map);
+//   p.set_task(Task::go_to(goal), t0);
+//   every sensor message:  p.push_imu(s) / p.push_points(frame) / p.push_odometry(o) / p.push_people(t, people)
+//   every control period:  Command cmd = p.step(t);  const CycleDiagnostics& d = p.diagnostics();
+//
+// One step() runs, in order: the people's tracks -> Predictor (EKF per track) -> ConflictRisk
+// against the robot's future -> (on risk) LocalCostmap + PotentialField (eq. 5-7) +
+// AvoidancePointSelector (eq. 8) -> ConflictManager (what to drive to) -> GlobalPlanner (when
+// navigating) -> TimedElasticBand -> the command. A stale stream needed by the configured
+// perception mode, or no pose yet, stops the robot (zero command) and says why.
+//
+// Algorithms never learn which front end feeds them; everything arrives through the push_*
+// calls, stamped in the front end's clock.
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "behavior/conflict_manager.hpp"
+#include "core/imu_sample.hpp"
+#include "core/occupancy_grid.hpp"
+#include "core/point_frame.hpp"
+#include "core/task.hpp"
+#include "pipeline/diagnostics.hpp"
+#include "pipeline/pipeline_config.hpp"
+#include "pipeline/sensor_watchdog.hpp"
+#include "planning/timed_elastic_band.hpp"
+
+namespace stepaside::pipeline {
+
+/// A person as a perfect perception (or an external tracker) reports them.
+struct ObservedPerson {
+  prediction::TrackId id = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< map frame, m
+};
+
+/// External odometry: the base pose in the map frame and its body-frame velocity.
+struct OdometrySample {
+  Time t = 0.0;
+  Pose3 T_map_base;
+  Command velocity;
+};
+
+class Pipeline {
+ public:
+  /// `known_map` (may be null: open floor) is copied. Throws std::invalid_argument for a config
+  /// that cannot work.
+  explicit Pipeline(const PipelineConfig& config = {}, const OccupancyGrid* known_map = nullptr);
+  ~Pipeline();
+
+  void set_task(const Task& task, Time t);
+
+  void push_imu(const ImuSample& sample);
+  void push_points(const PointFrame& frame);
+  void push_odometry(const OdometrySample& odometry);
+  /// Every person seen at t (a person missing for track_timeout is forgotten).
+  void push_people(Time t, std::span<const ObservedPerson> people);
+
+  /// One control cycle at t; returns the command for the next control period.
+  Command step(Time t);
+
+  const CycleDiagnostics& diagnostics() const { return diagnostics_; }
+  const behavior::ConflictManager& behavior() const { return behavior_; }
+  /// The fused map and the field of the last cycle in which the avoidance stage ran.
+  const planning::LocalCostmap& avoidance_costmap() const { return avoidance_costmap_; }
+  const planning::PotentialField& potential_field() const { return field_; }
+  const PipelineConfig& config() const { return config_; }
+
+ private:
+  void update_tracks(Time t);
+  std::vector<StampedPose> robot_future(Time t, const Pose2& robot) const;
+  void update_static_points();
+  void select_avoidance_point(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+                              behavior::BehaviorInput& input);
+  void update_global_path(Time t, const Pose2& robot, const Pose2& goal);
+  Command plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision,
+                      std::span<const prediction::TrackId> ids);
+  void record_came_from(const Pose2& robot);
+
+  PipelineConfig config_;
+  std::optional<OccupancyGrid> known_map_;
+  SensorWatchdog watchdog_;
+
+  prediction::Predictor predictor_;
+  prediction::ConflictRisk risk_;
+  planning::LocalCostmap static_costmap_, avoidance_costmap_;
+  planning::PotentialField field_;
+  planning::AvoidancePointSelector selector_;
+  std::unique_ptr<planning::GlobalPlanner> global_planner_;
+  planning::TimedElasticBand teb_;
+  behavior::ConflictManager behavior_;
+  bool proactive_;
+
+  std::deque<StampedPose> odometry_history_;  ///< the last second of base poses
+  Command velocity_;
+  std::optional<PointFrame> last_frame_;
+  std::vector<Eigen::Vector3d> static_points_;  ///< map frame, from the last frame
+  std::vector<std::pair<Time, std::vector<ObservedPerson>>> pending_people_;
+  std::unordered_map<prediction::TrackId, Time> last_seen_;
+  std::vector<Eigen::Vector2d> came_from_;
+  std::optional<Eigen::Vector2d> previous_avoidance_point_;
+
+  std::vector<Eigen::Vector2d> global_path_;
+  std::vector<Eigen::Vector2d> local_path_;  ///< the global path from the robot to the local goal
+  std::optional<Eigen::Vector2d> global_goal_;
+  Time global_path_time_ = 0.0;
+
+  CycleDiagnostics diagnostics_;
+};
+
+}  // namespace stepaside::pipeline

@@ -1,0 +1,77 @@
+#pragma once
+// Every tunable of the Pipeline, one struct per stage (each documented in its own header).
+
+#include <string>
+
+#include "behavior/conflict_manager.hpp"
+#include "lio/lio_config.hpp"
+#include "perception/dynamic_object_detector.hpp"
+#include "planning/avoidance_point_selector.hpp"
+#include "planning/global_planner.hpp"
+#include "planning/local_costmap.hpp"
+#include "planning/potential_field.hpp"
+#include "planning/teb_config.hpp"
+#include "prediction/conflict_risk.hpp"
+#include "prediction/predictor.hpp"
+
+namespace stepaside::pipeline {
+
+struct PipelineConfig {
+  /// "truth": people and the robot pose come from the front end (push_people, push_odometry),
+  /// which separates planning from perception errors. The LiDAR frames still give the static
+  /// obstacles (their ground-truth labels say which points are static).
+  std::string perception = "truth";
+  /// "proactive": the paper's method (risk -> avoidance point -> resume). "conventional": the
+  /// usual goal-driven robot: it plans to its task's pose and treats people as predicted
+  /// obstacles of the local planner, never yielding on purpose (the paper's Fig. 7 baseline).
+  std::string strategy = "proactive";
+  double sensor_timeout = 0.3;   ///< s
+  double track_timeout = 0.5;    ///< s
+  double replan_period = 2.0;    ///< s
+  double nominal_speed = 0.8;    ///< m/s
+  double came_from_length = 3.0; ///< m
+  double local_goal_distance = 3.0; ///< m
+
+  lio::LioConfig lio;
+  perception::DetectorConfig detector;
+  prediction::PredictorConfig prediction;
+  prediction::ConflictRiskConfig risk;
+  planning::LocalCostmapConfig costmap;
+  planning::PotentialFieldConfig potential_field;
+  planning::AvoidancePointConfig avoidance_point;
+  planning::GlobalPlannerConfig global_planner;
+  planning::TebConfig teb;
+  behavior::ConflictManagerConfig behavior;
+
+  template <class V>
+  void visit(V& v) {
+    v("perception", perception,
+      "where people and the pose come from: truth (the front end's ground truth)");
+    v("strategy", strategy, "proactive (yield, then resume) or conventional (drive for the task's pose)");
+    v("sensor_timeout", sensor_timeout, "silence of a needed stream after which the robot stops, s");
+    v("track_timeout", track_timeout, "a track not observed for this long is dropped, s");
+    v("replan_period", replan_period, "the global path is replanned at least this often while navigating, s");
+    v("nominal_speed", nominal_speed,
+      "speed at which the robot's future is laid along its global path for the conflict test, m/s");
+    v("came_from_length", came_from_length,
+      "length of the robot's recent path kept for the avoidance fallback (retreat the way it came), m");
+    v("local_goal_distance", local_goal_distance,
+      "while navigating, the local planner drives to the point this far along the global path, m");
+    v("lio", lio, "LiDAR-inertial odometry (extrinsics are also used to place LiDAR points)");
+    v("detector", detector, "TSDF map, free-space test and clustering");
+    v("prediction", prediction, "per-person EKF and horizon");
+    v("risk", risk, "conflict risk test");
+    v("costmap", costmap, "fused local map");
+    v("potential_field", potential_field, "potential field, equations 5-7");
+    v("avoidance_point", avoidance_point, "avoidance-point sampling and Q(x), equation 8");
+    v("global_planner", global_planner, "A* on the known map");
+    v("teb", teb, "Timed Elastic Band local planner");
+    v("behavior", behavior, "the conflict state machine");
+  }
+};
+
+/// Throws std::invalid_argument naming the field for values the pipeline cannot work with
+/// (the stages check their own structs when constructed).
+void validate(const PipelineConfig& config);
+
+}  // namespace stepaside::pipeline

@@ -1,0 +1,110 @@
+#include "pipeline/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace stepaside::pipeline {
+namespace {
+
+PointFrame empty_frame(Time t) {
+  PointFrame f;
+  f.stamp = t;
+  return f;
+}
+
+OdometrySample at_rest(Time t, const Pose2& pose = {}) { return {t, Pose3::from_pose2(pose), {}}; }
+
+TEST(Pipeline, StopsWithoutAPoseOrWithAStaleSensorAndSaysWhy) {
+  Pipeline p;
+  p.set_task(Task::go_to(Pose2(3.0, 0.0, 0.0)), 0.0);
+  Command c = p.step(0.1);
+  EXPECT_EQ(c.vx, 0.0);
+  EXPECT_EQ(p.diagnostics().stop_reason, "no odometry data yet: stopped");
+
+  // Fresh odometry and LiDAR: it drives toward the goal.
+  for (int k = 1; k <= 5; ++k) {
+    const Time t = 0.1 * k;
+    p.push_odometry(at_rest(t));
+    p.push_points(empty_frame(t));
+    c = p.step(t);
+  }
+  EXPECT_TRUE(p.diagnostics().stop_reason.empty());
+  EXPECT_GT(c.vx, 0.0);
+
+  // The LiDAR goes silent: stopped within the timeout, and the reason names it.
+  for (int k = 6; k <= 10; ++k) {
+    p.push_odometry(at_rest(0.1 * k));
+    c = p.step(0.1 * k);
+  }
+  EXPECT_EQ(c.vx, 0.0);
+  EXPECT_EQ(c.vy, 0.0);
+  EXPECT_EQ(c.wz, 0.0);
+  EXPECT_NE(p.diagnostics().stop_reason.find("lidar stale"), std::string::npos) << p.diagnostics().stop_reason;
+}
+
+TEST(Pipeline, IgnoresOdometryThatIsNotFiniteOrGoesBackwards) {
+  Pipeline p;
+  p.set_task(Task::stay(Pose2()), 0.0);
+  p.push_odometry(at_rest(1.0, Pose2(1.0, 0.0, 0.0)));
+  p.push_odometry(at_rest(0.5, Pose2(5.0, 0.0, 0.0)));  // backwards: dropped
+  OdometrySample bad = at_rest(1.1);
+  bad.T_map_base.t.x() = std::nan("");
+  p.push_odometry(bad);
+  p.push_points(empty_frame(1.1));
+  p.step(1.1);
+  EXPECT_DOUBLE_EQ(p.diagnostics().robot.x(), 1.0);
+}
+
+TEST(Pipeline, ProactiveStandingRobotStepsAsideFromAPersonComingHeadOn) {
+  // A person walks at 1.3 m/s straight at a robot holding its pose at the origin.
+  Pipeline p;
+  p.set_task(Task::stay(Pose2()), 0.0);
+  bool avoided = false;
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();
+  for (int k = 1; k <= 30; ++k) {
+    const Time t = 0.1 * k;
+    p.push_odometry(at_rest(t));
+    p.push_points(empty_frame(t));
+    const ObservedPerson person{1, Eigen::Vector2d(6.0 - 1.3 * t, 0.0)};
+    p.push_people(t, std::span(&person, 1));
+    p.step(t);
+    if (p.diagnostics().state == behavior::State::kAvoiding && p.diagnostics().target) {
+      avoided = true;
+      target = p.diagnostics().target->t;
+      break;
+    }
+  }
+  ASSERT_TRUE(avoided);
+  EXPECT_TRUE(p.diagnostics().risk);
+  ASSERT_TRUE(p.diagnostics().avoidance);
+  ASSERT_TRUE(p.diagnostics().time_to_conflict);
+  EXPECT_GT(*p.diagnostics().time_to_conflict, 1.5);  // the reaction margin
+  // Out of the person's path (y = 0) by more than the safety radius, or well back from them.
+  EXPECT_TRUE(std::abs(target.y()) > 1.0 || target.x() < -1.0) << target.transpose();
+}
+
+TEST(Pipeline, ConventionalNeverYields) {
+  PipelineConfig config;
+  config.strategy = "conventional";
+  Pipeline p(config);
+  p.set_task(Task::stay(Pose2()), 0.0);
+  for (int k = 1; k <= 30; ++k) {
+    const Time t = 0.1 * k;
+    p.push_odometry(at_rest(t));
+    p.push_points(empty_frame(t));
+    const ObservedPerson person{1, Eigen::Vector2d(6.0 - 1.3 * t, 0.0)};
+    p.push_people(t, std::span(&person, 1));
+    p.step(t);
+    EXPECT_NE(p.diagnostics().state, behavior::State::kAvoiding);
+  }
+}
+
+TEST(Pipeline, RejectsAnUnknownStrategy) {
+  PipelineConfig config;
+  config.strategy = "bold";
+  EXPECT_THROW(Pipeline{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepaside::pipeline
