@@ -1,5 +1,7 @@
 #include "behavior/conflict_manager.hpp"
 
+#include "core/segment.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -24,12 +26,6 @@ void require_non_negative(double value, const char* name) {
     throw std::invalid_argument(fmt::format("behavior: {} must be finite and >= 0 (got {})", name, value));
 }
 
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
 
 }  // namespace
 

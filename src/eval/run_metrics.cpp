@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "core/segment.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,12 +18,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 nlohmann::json number_or_null(const std::optional<double>& v) { return v ? number_or_null(*v) : nlohmann::json(); }
 
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
 
 std::vector<Eigen::Vector2d> path_of(const std::vector<TraceSample>& trace, std::size_t person) {
   std::vector<Eigen::Vector2d> path;

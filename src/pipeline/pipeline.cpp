@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/segment.hpp"
 #include "perception/posed_cloud.hpp"
 #include "prediction/predicted_person.hpp"
 
@@ -31,14 +32,12 @@ Pose2 planar(const Pose3& T) {
   return {T.t.head<2>(), std::atan2(x_axis.y(), x_axis.x())};
 }
 
-// Distance along a polyline from its start to the point nearest p.
+// Index of the polyline segment nearest p.
 std::size_t nearest_segment(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p) {
   std::size_t best = 0;
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Eigen::Vector2d ab = path[i + 1] - path[i];
-    const double s = ab.squaredNorm() > 0 ? std::clamp((p - path[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    const double d = (path[i] + s * ab - p).norm();
+    const double d = distance_to_segment(p, path[i], path[i + 1]);
     if (d < best_d) best_d = d, best = i;
   }
   return best;
