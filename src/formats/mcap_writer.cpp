@@ -214,10 +214,11 @@ void McapWriter::flush_chunk() {
   scratch_.clear();
   for (const auto& [channel, entries] : chunk_message_index_) {
     index.message_index_offsets[channel] = offset_ + scratch_.size();
-    append_record(scratch_, McapOpcode::kMessageIndex, [&](ByteWriter& w) {
-      w.u16(channel);
-      w.u32(static_cast<std::uint32_t>(entries.size() * 16));
-      for (const auto& [t, off] : entries) {
+    // Init-captures: C++20 lets a lambda capture structured bindings, clang 14 does not yet.
+    append_record(scratch_, McapOpcode::kMessageIndex, [id = channel, &list = entries](ByteWriter& w) {
+      w.u16(id);
+      w.u32(static_cast<std::uint32_t>(list.size() * 16));
+      for (const auto& [t, off] : list) {
         w.u64(t);
         w.u64(off);
       }
