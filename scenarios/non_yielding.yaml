@@ -1,0 +1,18 @@
+# A person who does not yield: a scripted walker comes down the corridor straight at the robot
+# and reacts to nothing. A robot that keeps driving for its goal collides or blocks; one that
+# steps aside lets the person pass.
+name: non_yielding
+description: Robot walking a corridor to a goal, a person walking straight at it who does not yield
+duration: 30.0
+seed: 1
+controller: waypoints
+world:
+  map: maps/corridor.yaml
+  wall_height: 2.5
+  ceiling: 2.5            # indoors: the LiDAR sees a ceiling
+robot:
+  start: [0.0, 0.0, 0.0]
+  task: {goal: [18.0, 0.0, 0.0]}
+sensor: {model: mid360}
+humans:
+  - {model: scripted, start: [21.0, 0.0], goal: [-1.5, 0.0], speed: 1.2, start_time: 1.0}
