@@ -24,6 +24,9 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
+# ROS 2 over DDS (src/ros2): Cyclone's C API; idlc's generated types are C, so C is enabled too.
+find_package(CycloneDDS REQUIRED)
+enable_language(C)
 
 # Warnings apply to our targets only (not to third-party headers, which come in as SYSTEM).
 add_library(stepaside_warnings INTERFACE)
