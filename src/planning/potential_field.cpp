@@ -17,7 +17,7 @@ PotentialField::PotentialField(const PotentialFieldConfig& c) : config_(c) {
   const AvoidanceGoalConfig& g = c.goal;
   if (!finite_at_least(g.goal_clearance, 0.0) || !finite_at_least(g.retreat_distance, 0.0) ||
       !finite_at_least(g.blocked_retreat_distance, 0.0) || !finite_at_least(g.min_speed, 0.0) ||
-      !finite_at_least(g.side_tie, 0.0))
+      !finite_at_least(g.side_tie, 0.0) || !finite_at_least(g.min_side_clearance, 0.0))
     throw std::invalid_argument("potential field: the goal's distances and speed must be finite and >= 0");
   // Equation 7 solved for U_rep = threshold (beta = 0: nothing but obstacles is infeasible).
   min_clearance_ = c.beta > 0.0 ? 1.0 / (1.0 / c.d0 + std::sqrt(2.0 * c.infeasible_threshold / c.beta)) : 0.0;

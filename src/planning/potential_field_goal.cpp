@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <vector>
 
 namespace stepaside::planning {
 
@@ -11,6 +14,7 @@ const char* to_string(GoalRule rule) {
     case GoalRule::kNoPeople: return "no oncoming people: goal at the robot";
     case GoalRule::kBeside: return "beside the oncoming path";
     case GoalRule::kMirrorSide: return "beside the oncoming path, on the other side (first side unreachable)";
+    case GoalRule::kSideAsRoomAllows: return "beside the oncoming path as far as the room allows (no full side step)";
     case GoalRule::kRetreat: return "retreat along the people's motion (no side reachable)";
     case GoalRule::kUnreachable: return "nothing reachable: goal at the robot";
     case GoalRule::kGiven: return "given by the caller";
@@ -18,45 +22,95 @@ const char* to_string(GoalRule rule) {
   return "unknown";
 }
 
+namespace {
+
+// How a person sees a goal: the distance of a point from their path line (oncoming) or from
+// them (standing).
+struct PathLine {
+  Eigen::Vector2d position, left;
+  bool moving;
+  double gap(const Eigen::Vector2d& x) const {
+    return moving ? std::abs((x - position).dot(left)) : (x - position).norm();
+  }
+};
+
+}  // namespace
+
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
                                    const std::function<bool(const Eigen::Vector2d&)>& reachable) {
-  // Weighted sums of each person's offset for the three variants: beside, mirror side, retreat.
-  std::array<Eigen::Vector2d, 3> sum = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  // Weighted sums of each person's offset, split into the part across their path (which a
+  // shortened side step scales) and the part along it, for the three variants: beside, mirror
+  // side, retreat.
+  std::array<Eigen::Vector2d, 3> lateral_sum, along_sum;
+  lateral_sum.fill(Eigen::Vector2d::Zero());
+  along_sum.fill(Eigen::Vector2d::Zero());
+  std::vector<PathLine> lines;
   double weight = 0.0;
   for (const prediction::PredictedPerson& person : people) {
     if (!person.position.allFinite() || !person.velocity.allFinite()) continue;
     const Eigen::Vector2d e = robot - person.position;
     const double distance = e.norm();
     const double speed = person.velocity.norm();
-    std::array<Eigen::Vector2d, 3> offset;
+    std::array<Eigen::Vector2d, 3> lateral, along_part;
     if (speed >= config.min_speed) {
       const Eigen::Vector2d along = person.velocity / speed;
       if (e.dot(along) < 0.0) continue;  // walking away from the robot: not oncoming
       // The person's left, which is the robot's right when it faces them.
       const Eigen::Vector2d left(-along.y(), along.x());
-      const double lateral = e.dot(left);
-      const double side = std::abs(lateral) < config.side_tie ? 1.0 : (lateral > 0.0 ? 1.0 : -1.0);
-      const double gap = std::abs(lateral);
-      offset[0] = side * std::max(0.0, config.goal_clearance - gap) * left + config.retreat_distance * along;
-      offset[1] = -side * (config.goal_clearance + gap) * left + config.retreat_distance * along;
-      offset[2] = config.blocked_retreat_distance * along;
+      const double offset = e.dot(left);
+      const double side = std::abs(offset) < config.side_tie ? 1.0 : (offset > 0.0 ? 1.0 : -1.0);
+      const double gap = std::abs(offset);
+      lateral = {side * std::max(0.0, config.goal_clearance - gap) * left,
+                 -side * (config.goal_clearance + gap) * left, Eigen::Vector2d::Zero()};
+      along_part = {config.retreat_distance * along, config.retreat_distance * along,
+                    config.blocked_retreat_distance * along};
+      lines.push_back({person.position, left, true});
     } else {
       if (distance < 1e-6) continue;  // no direction to push in
       const Eigen::Vector2d away = e / distance;
-      offset[0] = offset[1] = std::max(0.0, config.goal_clearance - distance) * away;
-      offset[2] = config.blocked_retreat_distance * away;
+      lateral[0] = lateral[1] = std::max(0.0, config.goal_clearance - distance) * away;
+      lateral[2] = Eigen::Vector2d::Zero();
+      along_part = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), config.blocked_retreat_distance * away};
+      lines.push_back({person.position, Eigen::Vector2d::Zero(), false});
     }
     const double w = 1.0 / (1.0 + distance);
-    for (int i = 0; i < 3; ++i) sum[i] += w * offset[i];
+    for (int i = 0; i < 3; ++i) {
+      lateral_sum[i] += w * lateral[i];
+      along_sum[i] += w * along_part[i];
+    }
     weight += w;
   }
   if (weight == 0.0) return {robot, GoalRule::kNoPeople};
-  constexpr std::array<GoalRule, 3> rules = {GoalRule::kBeside, GoalRule::kMirrorSide, GoalRule::kRetreat};
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector2d goal = robot + sum[i] / weight;
-    if (reachable(goal)) return {goal, rules[i]};
+  const auto goal_of = [&](int variant, double scale) -> Eigen::Vector2d {
+    return robot + (scale * lateral_sum[variant] + along_sum[variant]) / weight;
+  };
+  // The full side steps.
+  if (const Eigen::Vector2d goal = goal_of(0, 1.0); reachable(goal)) return {goal, GoalRule::kBeside};
+  if (const Eigen::Vector2d goal = goal_of(1, 1.0); reachable(goal)) return {goal, GoalRule::kMirrorSide};
+  // The longest reachable shortened side step on either side, if it clears every path line by
+  // min_side_clearance; the side with the wider gap wins (the preferred side on a tie).
+  const auto least_gap = [&](const Eigen::Vector2d& x) {
+    double gap = std::numeric_limits<double>::infinity();
+    for (const PathLine& line : lines) gap = std::min(gap, line.gap(x));
+    return gap;
+  };
+  constexpr int kScaleSteps = 20;
+  std::optional<Eigen::Vector2d> best;
+  double best_gap = config.min_side_clearance;
+  for (int variant = 0; variant < 2; ++variant) {
+    for (int k = kScaleSteps - 1; k > 0; --k) {
+      const Eigen::Vector2d goal = goal_of(variant, static_cast<double>(k) / kScaleSteps);
+      const double gap = least_gap(goal);
+      if (gap < best_gap) break;  // shorter steps on this side only come closer to the paths
+      if (reachable(goal)) {
+        if (!best || gap > best_gap) best = goal, best_gap = gap;
+        break;
+      }
+    }
   }
+  if (best) return {*best, GoalRule::kSideAsRoomAllows};
+  if (const Eigen::Vector2d goal = goal_of(2, 1.0); reachable(goal)) return {goal, GoalRule::kRetreat};
   return {robot, GoalRule::kUnreachable};
 }
 

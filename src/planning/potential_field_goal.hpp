@@ -15,9 +15,13 @@
 //
 // The goal must be reachable: inside the map, clear of obstacles, with a clear straight path
 // (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
-// side), then a pure retreat of blocked_retreat_distance along the people's mean direction (a
-// corridor too narrow to step aside), and if nothing is reachable the robot's own position, so
-// that the repulsive field alone shapes the choice.
+// side). If neither is, the side step is shortened to the farthest reachable one on either side
+// (in a corridor: to the wall, the paper's Fig. 6, where the person passes the robot) as long
+// as it still takes the robot min_side_clearance from every oncoming path line; the side with
+// more room wins. Only when no side has that much room (a corridor too narrow to step aside)
+// does the goal become a pure retreat of blocked_retreat_distance along the people's mean
+// direction, and if nothing is reachable the robot's own position, so that the repulsive field
+// alone shapes the choice.
 
 #include <Eigen/Core>
 #include <functional>
@@ -40,6 +44,11 @@ struct AvoidanceGoalConfig {
   double min_speed = 0.2;
   /// Within this of a person's path line the robot counts as on it and steps to its right.
   double side_tie = 0.1;
+  /// A shortened side step counts only if it takes the robot (centre) this far from every
+  /// oncoming person's path line: the Go1's 0.15 m half width side-on, a 0.25 m person and
+  /// 0.3 m, so a person who keeps their line passes with a gap near the 0.5 m personal space
+  /// (people also swerve a little). Less room than this: retreat instead.
+  double min_side_clearance = 0.7;
 
   template <class V>
   void visit(V& v) {
@@ -49,6 +58,8 @@ struct AvoidanceGoalConfig {
       "retreat along the people's motion when no side step is reachable, m");
     v("min_speed", min_speed, "people slower than this push straight away instead, m/s");
     v("side_tie", side_tie, "within this of a person's path the robot steps to its own right, m");
+    v("min_side_clearance", min_side_clearance,
+      "a side step shortened to the room there is must still reach this far from every oncoming path, m");
   }
 };
 
@@ -56,6 +67,7 @@ enum class GoalRule {
   kNoPeople,     ///< nobody oncoming or near: x_g at the robot
   kBeside,       ///< the side step (and step back) of the rule
   kMirrorSide,   ///< the preferred side was unreachable: the other side
+  kSideAsRoomAllows,  ///< neither full side step reachable: the longest reachable one
   kRetreat,      ///< no side reachable: straight back along the people's motion
   kUnreachable,  ///< nothing reachable: x_g at the robot
   kGiven,        ///< given by the caller (a navigation target, a fallback point)

@@ -105,6 +105,32 @@ TEST_F(GoalRuleTest, ANarrowCorridorRetreatsAlongIt) {
   EXPECT_NEAR(goal.position.y(), 0.0, 1e-9);
 }
 
+TEST_F(GoalRuleTest, ACorridorWithRoomBesideStepsToTheWallInsteadOfRetreating) {
+  // The paper's 2.2 m corridor (Fig. 6): no room for a full 1.5 m side step on either side,
+  // but enough to stand by the wall and let the person pass.
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, -10.0, -10.0, 10.0, -1.1);
+  test::fill(known, -10.0, 1.1, 10.0, 10.0);
+  const AvoidanceGoal goal = place({{1, {5.0, 0.15}, {-1.3, 0.0}}}, &known);
+  EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows) << to_string(goal.rule);
+  // To the robot's right (away from the person's line at y = 0.15), as far as feasible.
+  EXPECT_LT(goal.position.y(), -0.55);
+  EXPECT_GE(goal.position.y(), -1.1 + field_.min_clearance() - 0.05);  // feasibility is per 5 cm cell
+  EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // and the same step back along the motion
+  EXPECT_GE(0.15 - goal.position.y(), field_.config().goal.min_side_clearance);
+}
+
+TEST_F(GoalRuleTest, ACorridorStepsToTheWallAwayFromThePersonsLine) {
+  // The person walks 0.4 m right of the robot's line (their own left): the robot's right has
+  // less room from their path than its left.
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, -10.0, -10.0, 10.0, -1.1);
+  test::fill(known, -10.0, 1.1, 10.0, 10.0);
+  const AvoidanceGoal goal = place({{1, {5.0, -0.4}, {-1.3, 0.0}}}, &known);
+  EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows);
+  EXPECT_GT(goal.position.y(), 0.55);
+}
+
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
   const AvoidanceGoal away = place({{1, {0.5, 0.0}, {0.0, 0.0}}});
   EXPECT_EQ(away.rule, GoalRule::kBeside);
