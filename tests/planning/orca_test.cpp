@@ -243,6 +243,41 @@ TEST(OrcaPlanner, NeverCrossesAStaticWallBetweenItAndTheGoal) {
   EXPECT_GE(closest + 0.025, planner.config().robot_radius) << "robot at " << robot.t.transpose();
 }
 
+TEST(OrcaPlanner, KeepsOffTheWallsOfACorridorWhilePassingAPerson) {
+  // A 2.4 m corridor, a person walking straight at the robot 0.1 m off its centre line: there is
+  // little room, the people's constraints become infeasible for a while, and the fallback
+  // relaxes only them: the walls stay hard.
+  OccupancyGrid map = test::open_map(-2.0, -2.5, 13.0, 2.5);
+  test::fill(map, -2.0, -2.5, 13.0, -1.2);
+  test::fill(map, -2.0, 1.2, 13.0, 2.5);
+  const DistanceField field(map);
+  const OrcaPlanner planner;
+  Pose2 robot(0.0, 0.0, 0.0);
+  Command velocity;
+  prediction::PredictedPerson person{1, {10.0, 0.1}, {-1.3, 0.0}};
+  double closest_wall = std::numeric_limits<double>::infinity();
+  bool fallback = false, arrived = false;
+  for (int k = 0; k < 200 && !arrived; ++k) {
+    OrcaRequest request;
+    request.start = robot;
+    request.velocity = velocity;
+    request.goal = Pose2(10.0, 0.0, 0.0);
+    request.field = &field;
+    request.people = std::span<const prediction::PredictedPerson>(&person, 1);
+    const OrcaPlan plan = planner.plan(request);
+    EXPECT_FALSE(plan.orca.hard_relaxed);
+    fallback = fallback || plan.orca.fallback;
+    velocity = plan.command;
+    robot = advance(robot, velocity);
+    person.position += kDt * person.velocity;
+    closest_wall = std::min(closest_wall, field.distance(robot.t));
+    arrived = plan.status == OrcaPlan::Status::kGoalReached;
+  }
+  EXPECT_TRUE(fallback) << "the scene should squeeze the robot";
+  EXPECT_GE(closest_wall + 0.025, planner.config().robot_radius);
+  EXPECT_TRUE(arrived) << "robot at " << robot.t.transpose();
+}
+
 TEST(OrcaPlanner, RespectsTheSpeedAccelerationAndBodyFrameLimits) {
   const TebConfig limits;
   const OrcaPlanner planner(OrcaConfig{}, limits);
