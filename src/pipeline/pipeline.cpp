@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "core/segment.hpp"
-#include "perception/posed_cloud.hpp"
 #include "prediction/predicted_person.hpp"
 
 namespace stepaside::pipeline {
@@ -46,11 +45,9 @@ std::size_t nearest_segment(const std::vector<Eigen::Vector2d>& path, const Eige
 }  // namespace
 
 void validate(const PipelineConfig& c) {
-  if (c.perception != "truth")
-    throw std::invalid_argument(fmt::format("pipeline: perception must be truth (got '{}')", c.perception));
-  if (c.strategy != "proactive" && c.strategy != "conventional")
+  if (c.strategy != "proactive" && c.strategy != "conventional" && c.strategy != "orca")
     throw std::invalid_argument(
-        fmt::format("pipeline: strategy must be proactive or conventional (got '{}')", c.strategy));
+        fmt::format("pipeline: strategy must be proactive, conventional or orca (got '{}')", c.strategy));
   require_positive(c.sensor_timeout, "sensor_timeout");
   require_positive(c.track_timeout, "track_timeout");
   require_positive(c.replan_period, "replan_period");
@@ -61,7 +58,8 @@ void validate(const PipelineConfig& c) {
 
 Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
     : config_((validate(config), config)),
-      watchdog_({"odometry", "lidar"}, config.sensor_timeout),
+      perception_(make_perception_front_end(config_)),
+      watchdog_(perception_->needed_streams(), config.sensor_timeout),
       predictor_(config.prediction),
       risk_(config.risk),
       static_costmap_(config.costmap),
@@ -69,6 +67,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
       field_(config.potential_field),
       selector_(config.avoidance_point),
       teb_(config.teb),
+      orca_(config.orca, config.teb),
       behavior_(config.behavior),
       proactive_(config.strategy == "proactive") {
   if (known_map) {
@@ -86,35 +85,29 @@ void Pipeline::set_task(const Task& task, Time t) {
   previous_avoidance_point_.reset();
 }
 
-void Pipeline::push_imu(const ImuSample&) {
-  // Truth perception takes the pose from push_odometry; the IMU drives the LIO of `full` mode.
+void Pipeline::push_imu(const ImuSample& sample) {
+  if (perception_->push_imu(sample)) feed("imu", sample.stamp);
 }
 
 void Pipeline::push_points(const PointFrame& frame) {
-  if (!std::isfinite(frame.stamp)) return;
-  watchdog_.feed("lidar", frame.stamp);
-  last_frame_ = frame;
+  if (perception_->push_points(frame)) feed("lidar", frame.stamp);
 }
 
 void Pipeline::push_odometry(const OdometrySample& o) {
-  const bool finite = std::isfinite(o.t) && o.T_map_base.t.allFinite() && o.T_map_base.q.coeffs().allFinite() &&
-                      std::isfinite(o.velocity.vx) && std::isfinite(o.velocity.vy) && std::isfinite(o.velocity.wz);
-  if (!finite || (!odometry_history_.empty() && o.t <= odometry_history_.back().t)) return;
-  watchdog_.feed("odometry", o.t);
-  odometry_history_.push_back({o.t, o.T_map_base});
-  while (odometry_history_.size() > 2 && odometry_history_.front().t < o.t - 1.0) odometry_history_.pop_front();
-  velocity_ = o.velocity;
+  if (perception_->push_odometry(o)) feed("odometry", o.t);
 }
 
 void Pipeline::push_people(Time t, std::span<const ObservedPerson> people) {
-  pending_people_.emplace_back(t, std::vector<ObservedPerson>(people.begin(), people.end()));
+  if (perception_->push_people(t, people)) feed("people", t);
+}
+
+void Pipeline::feed(const char* stream, Time t) {
+  if (watchdog_.watches(stream)) watchdog_.feed(stream, t);
 }
 
 void Pipeline::update_tracks(Time t) {
-  for (const auto& [stamp, people] : pending_people_)
-    for (const ObservedPerson& p : people)
-      if (prediction::accepted(predictor_.update(p.id, stamp, p.position))) last_seen_[p.id] = stamp;
-  pending_people_.clear();
+  for (const PersonObservation& o : perception_->take_people())
+    if (prediction::accepted(predictor_.update(o.person.id, o.t, o.person.position))) last_seen_[o.person.id] = o.t;
   for (auto it = last_seen_.begin(); it != last_seen_.end();) {
     if (t - it->second > config_.track_timeout) {
       predictor_.drop(it->first);
@@ -153,24 +146,6 @@ std::vector<StampedPose> Pipeline::robot_future(Time t, const Pose2& robot) cons
   return future;
 }
 
-void Pipeline::update_static_points() {
-  // The last LiDAR frame's static points (truth perception: by their ground-truth label), each
-  // placed with the base pose at its own time: the obstacles the known map does not have.
-  static_points_.clear();
-  if (!last_frame_ || odometry_history_.empty()) return;
-  const std::vector<StampedPose> trajectory(odometry_history_.begin(), odometry_history_.end());
-  const Pose3 T_base_lidar = config_.lio.extrinsics.T_base_lidar();
-  const double reach = 0.5 * config_.costmap.size * std::sqrt(2.0);
-  for (const LidarPoint& pt : last_frame_->points) {
-    if (pt.label != kLabelStatic) continue;
-    const Eigen::Vector3d p_lidar(pt.x, pt.y, pt.z);
-    if (!p_lidar.allFinite() || p_lidar.norm() > reach) continue;
-    const Pose3 T_map_lidar = perception::pose_at(trajectory, last_frame_->stamp + pt.dt) * T_base_lidar;
-    static_points_.push_back(T_map_lidar * p_lidar);
-  }
-  last_frame_.reset();  // placed once; the costmaps keep using these until the next frame
-}
-
 void Pipeline::record_came_from(const Pose2& robot) {
   if (!came_from_.empty() && (came_from_.back() - robot.t).norm() < 0.1) return;
   came_from_.push_back(robot.t);
@@ -186,7 +161,7 @@ void Pipeline::record_came_from(const Pose2& robot) {
 void Pipeline::select_avoidance_point(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
                                       behavior::BehaviorInput& input) {
   const std::vector<prediction::PredictedPerson> people = prediction::predicted_people(predictor_, ids, t);
-  avoidance_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, static_points_, people);
+  avoidance_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), people);
   field_.compute(avoidance_costmap_, people);
   planning::AvoidanceRequest request;
   request.robot = robot.t;
@@ -236,12 +211,12 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
       person.samples.push_back(s);
     people.push_back(std::move(person));
   }
-  static_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, static_points_, {});
+  static_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), {});
 
   planning::TebRequest request;
   request.now = t;
   request.start = robot;
-  request.velocity = velocity_;
+  request.velocity = perception_->velocity();
   request.goal = *decision.target;
   // Nothing static within the local map: free space (the distance field would be +inf).
   if (std::isfinite(static_costmap_.distance_field().distance(robot.t))) request.field = &static_costmap_.distance_field();
@@ -268,6 +243,7 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
     local_path_ = std::move(local);
     request.path = local_path_;
   }
+  if (config_.strategy == "orca") return orca_motion(t, request, ids);
   request.people = people;
   const planning::TebResult result = teb_.plan(request);
   diagnostics_.planner_status = std::string(planning::to_string(result.status));
@@ -282,27 +258,39 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   return result.command;
 }
 
+Command Pipeline::orca_motion(Time t, const planning::TebRequest& request, std::span<const prediction::TrackId> ids) {
+  const std::vector<prediction::PredictedPerson> people = prediction::predicted_people(predictor_, ids, t);
+  const planning::OrcaPlan plan = orca_.plan({request.start, request.velocity, request.goal, request.field, people});
+  diagnostics_.planner_status = std::string(planning::to_string(plan.status));
+  diagnostics_.planner_message = plan.message;
+  diagnostics_.global_path = global_path_;
+  return plan.command;
+}
+
 Command Pipeline::step(Time t) {
   const auto start = Clock::now();
   diagnostics_ = CycleDiagnostics{};
   diagnostics_.t = t;
   diagnostics_.state = behavior_.state();
 
+  perception_->update(t);
+  diagnostics_.timings.odometry = perception_->odometry_ms();
   auto stage = Clock::now();
   update_tracks(t);
-  diagnostics_.timings.perception = ms_since(stage);
+  diagnostics_.timings.perception = perception_->perception_ms() + ms_since(stage);
 
-  const std::optional<std::string> stale = watchdog_.stale(t);
-  if (stale || odometry_history_.empty()) {
-    diagnostics_.stop_reason = stale ? *stale : "no pose yet: stopped";
+  std::optional<std::string> stop = watchdog_.stale(t);
+  if (!stop && !perception_->stop_reason().empty()) stop = perception_->stop_reason();
+  if (!stop && perception_->trajectory().empty()) stop = "no pose yet: stopped";
+  if (stop) {
+    diagnostics_.stop_reason = *stop;
     teb_.clear();
     diagnostics_.timings.total = ms_since(start);
     return {};
   }
-  const Pose2 robot = planar(odometry_history_.back().pose);
+  const Pose2 robot = planar(perception_->trajectory().back().pose);
   diagnostics_.robot = robot;
   record_came_from(robot);
-  update_static_points();
 
   // Prediction and the conflict test.
   stage = Clock::now();

@@ -17,7 +17,6 @@
 // Algorithms never learn which front end feeds them; everything arrives through the push_*
 // calls, stamped in the front end's clock.
 
-#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
@@ -30,24 +29,13 @@
 #include "core/point_frame.hpp"
 #include "core/task.hpp"
 #include "pipeline/diagnostics.hpp"
+#include "pipeline/perception_front_end.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/sensor_watchdog.hpp"
+#include "planning/orca_planner.hpp"
 #include "planning/timed_elastic_band.hpp"
 
 namespace stepaside::pipeline {
-
-/// A person as a perfect perception (or an external tracker) reports them.
-struct ObservedPerson {
-  prediction::TrackId id = 0;
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< map frame, m
-};
-
-/// External odometry: the base pose in the map frame and its body-frame velocity.
-struct OdometrySample {
-  Time t = 0.0;
-  Pose3 T_map_base;
-  Command velocity;
-};
 
 class Pipeline {
  public:
@@ -75,18 +63,21 @@ class Pipeline {
   const PipelineConfig& config() const { return config_; }
 
  private:
+  void feed(const char* stream, Time t);
   void update_tracks(Time t);
   std::vector<StampedPose> robot_future(Time t, const Pose2& robot) const;
-  void update_static_points();
   void select_avoidance_point(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
                               behavior::BehaviorInput& input);
   void update_global_path(Time t, const Pose2& robot, const Pose2& goal);
   Command plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision,
                       std::span<const prediction::TrackId> ids);
+  /// The orca strategy's motion stage: ORCA toward the TEB's would-be goal (the local goal).
+  Command orca_motion(Time t, const planning::TebRequest& request, std::span<const prediction::TrackId> ids);
   void record_came_from(const Pose2& robot);
 
   PipelineConfig config_;
   std::optional<OccupancyGrid> known_map_;
+  std::unique_ptr<PerceptionFrontEnd> perception_;
   SensorWatchdog watchdog_;
 
   prediction::Predictor predictor_;
@@ -96,14 +87,10 @@ class Pipeline {
   planning::AvoidancePointSelector selector_;
   std::unique_ptr<planning::GlobalPlanner> global_planner_;
   planning::TimedElasticBand teb_;
+  planning::OrcaPlanner orca_;
   behavior::ConflictManager behavior_;
   bool proactive_;
 
-  std::deque<StampedPose> odometry_history_;  ///< the last second of base poses
-  Command velocity_;
-  std::optional<PointFrame> last_frame_;
-  std::vector<Eigen::Vector3d> static_points_;  ///< map frame, from the last frame
-  std::vector<std::pair<Time, std::vector<ObservedPerson>>> pending_people_;
   std::unordered_map<prediction::TrackId, Time> last_seen_;
   std::vector<Eigen::Vector2d> came_from_;
   std::optional<Eigen::Vector2d> previous_avoidance_point_;

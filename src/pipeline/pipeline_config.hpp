@@ -9,6 +9,7 @@
 #include "planning/avoidance_point_selector.hpp"
 #include "planning/global_planner.hpp"
 #include "planning/local_costmap.hpp"
+#include "planning/orca_config.hpp"
 #include "planning/potential_field.hpp"
 #include "planning/teb_config.hpp"
 #include "prediction/conflict_risk.hpp"
@@ -24,6 +25,8 @@ struct PipelineConfig {
   /// "proactive": the paper's method (risk -> avoidance point -> resume). "conventional": the
   /// usual goal-driven robot: it plans to its task's pose and treats people as predicted
   /// obstacles of the local planner, never yielding on purpose (the paper's Fig. 7 baseline).
+  /// "orca": reciprocal velocity obstacles toward the local goal instead of the TEB (the
+  /// social-navigation literature's baseline), never yielding on purpose either.
   std::string strategy = "proactive";
   double sensor_timeout = 0.3;   ///< s
   double track_timeout = 0.5;    ///< s
@@ -41,13 +44,15 @@ struct PipelineConfig {
   planning::AvoidancePointConfig avoidance_point;
   planning::GlobalPlannerConfig global_planner;
   planning::TebConfig teb;
+  planning::OrcaConfig orca;
   behavior::ConflictManagerConfig behavior;
 
   template <class V>
   void visit(V& v) {
     v("perception", perception,
-      "where people and the pose come from: truth (the front end's ground truth)");
-    v("strategy", strategy, "proactive (yield, then resume) or conventional (drive for the task's pose)");
+      "where people and the pose come from: truth (the front end's ground truth; see perception_front_end.hpp)");
+    v("strategy", strategy,
+      "proactive (yield, then resume), conventional (TEB driving for the task's pose) or orca (ORCA toward it)");
     v("sensor_timeout", sensor_timeout, "silence of a needed stream after which the robot stops, s");
     v("track_timeout", track_timeout, "a track not observed for this long is dropped, s");
     v("replan_period", replan_period, "the global path is replanned at least this often while navigating, s");
@@ -65,7 +70,8 @@ struct PipelineConfig {
     v("potential_field", potential_field, "potential field, equations 5-7");
     v("avoidance_point", avoidance_point, "avoidance-point sampling and Q(x), equation 8");
     v("global_planner", global_planner, "A* on the known map");
-    v("teb", teb, "Timed Elastic Band local planner");
+    v("teb", teb, "Timed Elastic Band local planner (its limits also bound the orca strategy)");
+    v("orca", orca, "ORCA, the orca strategy's local planner");
     v("behavior", behavior, "the conflict state machine");
   }
 };

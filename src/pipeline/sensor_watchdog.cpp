@@ -11,6 +11,10 @@ SensorWatchdog::SensorWatchdog(std::vector<std::string> names, double timeout) :
   for (std::string& n : names) streams_.push_back({std::move(n), std::nullopt});
 }
 
+bool SensorWatchdog::watches(const std::string& name) const {
+  return std::any_of(streams_.begin(), streams_.end(), [&](const Stream& s) { return s.name == name; });
+}
+
 void SensorWatchdog::feed(const std::string& name, Time t) {
   for (Stream& s : streams_)
     if (s.name == name) {

@@ -17,6 +17,7 @@ class SensorWatchdog {
   /// `names`: the streams to watch; `timeout`: s of silence after which a stream is stale.
   SensorWatchdog(std::vector<std::string> names, double timeout);
 
+  bool watches(const std::string& name) const;
   /// The stream delivered data stamped t. Unknown names are a programming error (throw).
   void feed(const std::string& name, Time t);
   /// Why the robot must stop at `now` (the first stale stream), or nullopt when all are fresh.
