@@ -62,6 +62,10 @@ class PerceptionFrontEnd {
   virtual bool push_odometry(const OdometrySample& odometry) = 0;
   virtual bool push_people(Time t, std::span<const ObservedPerson> people) = 0;
 
+  /// The robot's pose in the known map's frame at time t, as its localisation or the operator
+  /// gives it: a front end that estimates the pose starts from it. Others ignore it.
+  virtual void set_initial_pose(const Pose3& /*T_map_base*/, Time /*t*/) {}
+
   /// Processes everything pushed since the last call; afterwards the accessors describe the
   /// world as of the newest data at or before t.
   virtual void update(Time t) = 0;
