@@ -46,6 +46,10 @@ class Pipeline {
 
   void set_task(const Task& task, Time t);
 
+  /// Where the robot starts in the known map's frame (full perception's odometry starts there;
+  /// without it the odometry's static initialisation puts the map frame at the start pose).
+  void set_initial_pose(const Pose3& T_map_base, Time t);
+
   void push_imu(const ImuSample& sample);
   void push_points(const PointFrame& frame);
   void push_odometry(const OdometrySample& odometry);
