@@ -85,6 +85,8 @@ void Pipeline::set_task(const Task& task, Time t) {
   previous_avoidance_point_.reset();
 }
 
+void Pipeline::set_initial_pose(const Pose3& T_map_base, Time t) { perception_->set_initial_pose(T_map_base, t); }
+
 void Pipeline::push_imu(const ImuSample& sample) {
   if (perception_->push_imu(sample)) feed("imu", sample.stamp);
 }
