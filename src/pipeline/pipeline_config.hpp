@@ -6,6 +6,7 @@
 #include "behavior/conflict_manager.hpp"
 #include "lio/lio_config.hpp"
 #include "perception/dynamic_object_detector.hpp"
+#include "perception/tracker.hpp"
 #include "planning/avoidance_point_selector.hpp"
 #include "planning/global_planner.hpp"
 #include "planning/local_costmap.hpp"
@@ -20,7 +21,8 @@ namespace stepaside::pipeline {
 struct PipelineConfig {
   /// "truth": people and the robot pose come from the front end (push_people, push_odometry),
   /// which separates planning from perception errors. The LiDAR frames still give the static
-  /// obstacles (their ground-truth labels say which points are static).
+  /// obstacles (their ground-truth labels say which points are static). "full": LiDAR and IMU
+  /// only (FullPerception: the odometry, the free-space test and the tracker).
   std::string perception = "truth";
   /// "proactive": the paper's method (risk -> avoidance point -> resume). "conventional": the
   /// usual goal-driven robot: it plans to its task's pose and treats people as predicted
@@ -37,6 +39,7 @@ struct PipelineConfig {
 
   lio::LioConfig lio;
   perception::DetectorConfig detector;
+  perception::TrackerConfig tracking;
   prediction::PredictorConfig prediction;
   prediction::ConflictRiskConfig risk;
   planning::LocalCostmapConfig costmap;
@@ -50,7 +53,8 @@ struct PipelineConfig {
   template <class V>
   void visit(V& v) {
     v("perception", perception,
-      "where people and the pose come from: truth (the front end's ground truth; see perception_front_end.hpp)");
+      "where people and the pose come from: truth (the front end's ground truth) or full (LiDAR and IMU "
+      "only: LIO, dynamic points, tracks; see perception_front_end.hpp)");
     v("strategy", strategy,
       "proactive (yield, then resume), conventional (TEB driving for the task's pose) or orca (ORCA toward it)");
     v("sensor_timeout", sensor_timeout, "silence of a needed stream after which the robot stops, s");
@@ -64,6 +68,7 @@ struct PipelineConfig {
       "while navigating, the local planner drives to the point this far along the global path, m");
     v("lio", lio, "LiDAR-inertial odometry (extrinsics are also used to place LiDAR points)");
     v("detector", detector, "TSDF map, free-space test and clustering");
+    v("tracking", tracking, "full perception: clusters to tracks (equation 4)");
     v("prediction", prediction, "per-person EKF and horizon");
     v("risk", risk, "conflict risk test");
     v("costmap", costmap, "fused local map");
