@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pipeline/full_perception.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/truth_perception.hpp"
 
@@ -14,7 +15,8 @@ std::unique_ptr<PerceptionFrontEnd> make_perception_front_end(const PipelineConf
   // The local map's corners are the farthest a static point can matter.
   const double reach = 0.5 * config.costmap.size * std::sqrt(2.0);
   if (config.perception == "truth") return std::make_unique<TruthPerception>(config.lio.extrinsics, reach);
-  throw std::invalid_argument(fmt::format("pipeline: perception must be truth (got '{}')", config.perception));
+  if (config.perception == "full") return std::make_unique<FullPerception>(config, reach);
+  throw std::invalid_argument(fmt::format("pipeline: perception must be truth or full (got '{}')", config.perception));
 }
 
 }  // namespace stepaside::pipeline
