@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -19,7 +20,8 @@ namespace stepaside::eval {
 
 std::vector<std::string> controller_names() { return {"passive", "waypoints", "proactive", "conventional"}; }
 
-std::unique_ptr<sim::Controller> make_controller(const std::string& name, const sim::Scenario& scenario) {
+std::unique_ptr<sim::Controller> make_controller(const std::string& name, const sim::Scenario& scenario,
+                                                 const pipeline::PipelineConfig& pipeline) {
   if (name == "passive") return std::make_unique<sim::PassiveController>();
   if (name == "waypoints") {
     std::vector<Eigen::Vector2d> path = scenario.robot.path;
@@ -30,7 +32,7 @@ std::unique_ptr<sim::Controller> make_controller(const std::string& name, const 
     return std::make_unique<sim::WaypointsController>(path, scenario.robot.loop_path, scenario.waypoints);
   }
   if (name == "proactive" || name == "conventional") {
-    pipeline::PipelineConfig config;
+    pipeline::PipelineConfig config = pipeline;
     config.strategy = name;
     return std::make_unique<PipelineController>(name, config, scenario);
   }
@@ -80,15 +82,27 @@ std::vector<PersonOutcome> outcomes(const std::vector<sim::PersonState>& people)
   return out;
 }
 
-struct CounterfactualPeople {
-  std::vector<sim::PersonState> final_states;
-  std::vector<TraceSample> trace;
-};
+// Nearest-rank percentile of each stage over the cycles.
+pipeline::StageTimings stage_percentile(const std::vector<pipeline::CycleDiagnostics>& cycles, double q) {
+  const auto pick = [&](double pipeline::StageTimings::*field) {
+    std::vector<double> v;
+    v.reserve(cycles.size());
+    for (const auto& c : cycles) v.push_back(c.timings.*field);
+    const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  };
+  using T = pipeline::StageTimings;
+  return {pick(&T::odometry), pick(&T::perception), pick(&T::prediction),
+          pick(&T::avoidance), pick(&T::planning),  pick(&T::total)};
+}
+
+}  // namespace
 
 // The same scenario and seed with the robot removed; people RNG streams do not depend on it.
-CounterfactualPeople run_counterfactual(const sim::Scenario& sc) {
+Counterfactual run_counterfactual(const sim::Scenario& sc) {
   sim::Simulator sim(sc, {.robot_present = false, .sensors = false});
-  CounterfactualPeople cf;
+  Counterfactual cf;
   cf.trace.push_back(trace_sample(sim.truth(), {}));
   while (!sim.done()) {
     sim.advance({});
@@ -98,10 +112,8 @@ CounterfactualPeople run_counterfactual(const sim::Scenario& sc) {
   return cf;
 }
 
-}  // namespace
-
 RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
-  auto controller = make_controller(options.controller, sc);
+  auto controller = make_controller(options.controller, sc, options.pipeline);
   sim::Simulator sim(sc);
   std::optional<formats::SensorLogWriter> recorder;
   if (options.record_dir) recorder.emplace(*options.record_dir, recording_meta(sc, sim, controller->name()));
@@ -113,7 +125,7 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   sim::SensorData start;  // the scene before the first period: no sensor data yet
   start.truth = sim.truth();
   start.time = sim.time();
-  report.add(start, sim.person_clearances());
+  if (options.report) report.add(start, sim.person_clearances());
   RunTraces traces;
   traces.task = sc.robot.task;
   traces.run.push_back(trace_sample(start.truth, sim.person_clearances()));
@@ -121,7 +133,7 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   while (!sim.done()) {
     const sim::SensorData& data = sim.advance(cmd);
     cmd = controller->step(data);
-    report.add(data, sim.person_clearances());
+    if (options.report) report.add(data, sim.person_clearances());
     traces.run.push_back(trace_sample(data.truth, sim.person_clearances()));
     if (options.on_period) options.on_period(sim, data);
     if (recorder) {
@@ -138,7 +150,10 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   bar.finish(fmt::format("({:.1f}x real time)", sc.duration / std::max(wall, 1e-9)));
   result_real_time_factor = sc.duration / std::max(wall, 1e-9);
 
-  const CounterfactualPeople cf = options.counterfactual ? run_counterfactual(sc) : CounterfactualPeople{};
+  std::shared_ptr<const Counterfactual> cf_run = options.precomputed_counterfactual;
+  if (options.counterfactual && !cf_run) cf_run = std::make_shared<const Counterfactual>(run_counterfactual(sc));
+  if (!options.counterfactual) cf_run = std::make_shared<const Counterfactual>();
+  const Counterfactual& cf = *cf_run;
   nlohmann::json people = nlohmann::json::array();
   const auto final_people = sim.truth().people;
   for (std::size_t i = 0; i < final_people.size(); ++i) {
@@ -164,7 +179,12 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
 
   traces.collisions = sim.collisions().size();
   nlohmann::json transitions = nlohmann::json::array();
+  RunResult result;
   if (const auto* pc = dynamic_cast<const PipelineController*>(controller.get())) {
+    if (!pc->history().empty()) {
+      result.stage_median_ms = stage_percentile(pc->history(), 0.5);
+      result.stage_p99_ms = stage_percentile(pc->history(), 0.99);
+    }
     traces.transitions = pc->pipeline().behavior().transitions();
     for (const behavior::Transition& tr : traces.transitions)
       transitions.push_back({{"t", tr.t},
@@ -177,7 +197,6 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   traces.counterfactual = cf.trace;
   traces.counterfactual_outcomes = outcomes(cf.final_states);
 
-  RunResult result;
   result.real_time_factor = result_real_time_factor;
   result.summary = {{"scenario", sc.name},
                     {"scenario_file", sc.file.string()},
@@ -193,8 +212,10 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
   result.summary_path = options.out_dir / "summary.json";
   std::ofstream(result.summary_path) << result.summary.dump(2) << "\n";
-  result.report_path = options.out_dir / "report.html";
-  report.write(result.report_path, result.summary);
+  if (options.report) {
+    result.report_path = options.out_dir / "report.html";
+    report.write(result.report_path, result.summary);
+  }
   return result;
 }
 
