@@ -9,6 +9,7 @@ namespace stepaside::cli {
 
 void add_sim_command(CLI::App& app);       // stepaside sim
 void add_defaults_command(CLI::App& app);  // stepaside defaults
+void add_bench_command(CLI::App& app);     // stepaside bench
 
 /// The `eval` parent command, created on first use: each `eval X` adds itself under it.
 CLI::App& eval_command(CLI::App& app);
