@@ -27,7 +27,7 @@ stepaside_test_dir(perception stepaside_perception stepaside_sim)
 stepaside_test_dir(prediction stepaside_prediction stepaside_formats)
 stepaside_test_dir(planning stepaside_planning stepaside_sim)
 stepaside_test_dir(behavior stepaside_behavior)
-stepaside_test_dir(pipeline stepaside_pipeline)
+stepaside_test_dir(pipeline stepaside_pipeline stepaside_sim)
 stepaside_test_dir(eval stepaside_eval)
 
 # End-to-end: the CLI runs a scenario and headless Chromium opens its report.
