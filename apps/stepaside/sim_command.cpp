@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "eval/run_mcap.hpp"
 #include "eval/sim_run.hpp"
+#include "ros2/dds_sim.hpp"
 #include "sim/scenario.hpp"
 
 namespace stepaside::cli {
@@ -24,12 +25,29 @@ struct SimArgs {
   bool no_counterfactual = false;
   bool no_mcap = false;
   bool quiet = false;
+  bool dds = false;
+  ros2::DdsSimConfig dds_config;
+  std::optional<int> domain;
 };
+
+// --dds: the robot's sensors and /cmd_vel on ROS 2 topics; someone else drives (stepaside node).
+void run_dds(const SimArgs& args, const sim::Scenario& sc) {
+  ros2::DdsSimConfig c = args.dds_config;
+  if (args.domain) c.domain_id = *args.domain;
+  const nlohmann::json s = ros2::run_dds_sim(sc, c, args.out);
+  fmt::print("scenario {} (seed {}) over DDS, {}: {:.1f} s simulated in {:.1f} s\n", sc.name, sc.seed,
+             s["pacing"].get<std::string>(), s["duration_s"].get<double>(), s["wall_time_s"].get<double>());
+  fmt::print("  commands received: {}   collisions: {}   goal reached: {}\n", s["commands_received"].get<std::size_t>(),
+             s["collisions"].get<std::size_t>(),
+             s["goal_reached"].get<bool>() ? fmt::format("yes, at {:.1f} s", s["time_to_goal_s"].get<double>()) : "no");
+  fmt::print("  summary: {}\n", (args.out / "summary.json").string());
+}
 
 void run_sim(const SimArgs& args) {
   sim::Scenario sc = sim::load_scenario(args.scenario);
   if (args.seed) sc.seed = static_cast<std::uint64_t>(*args.seed);
   if (args.duration) sc.duration = *args.duration;
+  if (args.dds) return run_dds(args, sc);
   eval::RunOptions options;
   options.controller = args.controller.value_or(sc.controller);
   options.out_dir = args.out;
@@ -75,6 +93,20 @@ void add_sim_command(CLI::App& app) {
                 "Skip the run without the robot (people's extra travel time is then not reported)");
   sim->add_flag("--no-mcap", args->no_mcap, "Do not write run.mcap (the run as MCAP for Foxglove, docs/mcap.md)");
   sim->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  sim->add_flag("--dds", args->dds,
+                "Publish the LiDAR and IMU on ROS 2 topics over DDS and take /cmd_vel as the controller "
+                "(run `stepaside node` or any ROS 2 controller beside it; docs/ros2.md). Writes summary.json only");
+  auto& d = args->dds_config;
+  sim->add_option("--lidar-format", d.lidar_format, "With --dds: pointcloud2 (per-point time) or livox_custom")
+      ->check(CLI::IsMember({"pointcloud2", "livox_custom"}))
+      ->capture_default_str();
+  sim->add_flag("--publish-odometry", d.publish_odometry,
+                "With --dds: also publish the true base odometry (nav_msgs/Odometry on /ground_truth/odom)");
+  sim->add_flag("--lockstep", d.lockstep, "With --dds: wait for a command after each period instead of real time");
+  sim->add_option("--rate", d.rate, "With --dds: real-time factor")->check(CLI::Range(0.01, 100.0))->capture_default_str();
+  sim->add_option("--domain", args->domain, "With --dds: DDS domain id (default ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+  sim->add_flag("--stop-at-goal", d.stop_at_goal, "With --dds: end the run when the robot reaches its goal");
   sim->callback([args] { run_sim(*args); });
 }
 

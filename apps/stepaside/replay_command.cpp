@@ -1,0 +1,64 @@
+// `stepaside replay BAG.mcap --out DIR`: the Pipeline offline on a ROS 2 bag (src/ros2/bag_replay.hpp).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "commands.hpp"
+#include "formats/yaml_config.hpp"
+#include "ros2/bag_replay.hpp"
+
+namespace stepaside::cli {
+
+namespace {
+
+struct ReplayArgs {
+  std::filesystem::path bag;
+  std::filesystem::path out = "out/replay";
+  std::optional<std::filesystem::path> config;
+  std::optional<std::string> lidar_topic, imu_topic, odometry_topic, perception;
+  std::optional<bool> accel_in_g;
+};
+
+void run_replay(const ReplayArgs& args) {
+  ros2::ReplayConfig c;
+  if (args.config) formats::read_config(formats::YamlNode::load_file(*args.config), c);
+  if (args.lidar_topic) c.lidar_topic = *args.lidar_topic;
+  if (args.imu_topic) c.imu_topic = *args.imu_topic;
+  if (args.odometry_topic) c.odometry_topic = *args.odometry_topic;
+  if (args.perception) c.pipeline.perception = *args.perception;
+  if (args.accel_in_g) c.imu_accel_in_g = *args.accel_in_g;
+  const nlohmann::json s = ros2::replay_bag(args.bag, c, args.out);
+  fmt::print("replay {}: LiDAR {} ({} used, {} dropped), IMU {} ({} used, {} dropped), odometry {} ({} used, {} dropped)\n",
+             args.bag.string(), s["topics"]["lidar"].get<std::string>(), s["lidar"]["used"].get<std::size_t>(),
+             s["lidar"]["dropped"].get<std::size_t>(), s["topics"]["imu"].get<std::string>(),
+             s["imu"]["used"].get<std::size_t>(), s["imu"]["dropped"].get<std::size_t>(),
+             s["topics"]["odometry"].get<std::string>(), s["odometry"]["used"].get<std::size_t>(),
+             s["odometry"]["dropped"].get<std::size_t>());
+  fmt::print("  {} cycles ({} safety stops)\n", s["cycles"].get<std::size_t>(), s["stopped_cycles"].get<std::size_t>());
+  if (!s["input_error"].get<std::string>().empty()) fmt::print("  input error: {}\n", s["input_error"].get<std::string>());
+  fmt::print("  summary: {}\n  diagnostics: {}\n  MCAP log: {}\n", (args.out / "summary.json").string(),
+             (args.out / "diagnostics.jsonl").string(), (args.out / "run.mcap").string());
+}
+
+}  // namespace
+
+void add_replay_command(CLI::App& app) {
+  auto args = std::make_shared<ReplayArgs>();
+  CLI::App* cmd = app.add_subcommand("replay", "Run the Pipeline offline on a ROS 2 bag (MCAP); write the report and a new MCAP");
+  cmd->add_option("bag", args->bag, "The bag (.mcap: CustomMsg or PointCloud2, Imu, optionally Odometry)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+  cmd->add_option("--config", args->config, "Replay configuration YAML (topics, goal, pipeline; docs/ros2.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--lidar-topic", args->lidar_topic, "LiDAR topic (default: detected by schema)");
+  cmd->add_option("--imu-topic", args->imu_topic, "IMU topic (default: detected by schema)");
+  cmd->add_option("--odometry-topic", args->odometry_topic, "External odometry topic (default: detected; none: not used)");
+  cmd->add_option("--perception", args->perception, "Pipeline perception mode (truth needs odometry)");
+  cmd->add_option("--accel-in-g", args->accel_in_g, "IMU acceleration is in g (true for the Livox driver)");
+  cmd->callback([args] { run_replay(*args); });
+}
+
+}  // namespace stepaside::cli

@@ -1,0 +1,262 @@
+#include "ros2/bag_replay.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "formats/foxglove_messages.hpp"
+#include "formats/foxglove_schemas.hpp"
+#include "formats/format_error.hpp"
+#include "formats/mcap_reader.hpp"
+#include "formats/mcap_writer.hpp"
+#include "formats/ros2_msg_schemas.hpp"
+#include "formats/ros2_msgs.hpp"
+#include "formats/ros2_point_cloud.hpp"
+#include "pipeline/pipeline.hpp"
+#include "ros2/livox_cdr.hpp"
+
+namespace stepaside::ros2 {
+
+namespace {
+
+constexpr double kStandardGravity = 9.80665;
+constexpr std::string_view kPointCloud2 = "sensor_msgs/msg/PointCloud2", kImu = "sensor_msgs/msg/Imu",
+                           kOdometry = "nav_msgs/msg/Odometry";
+
+struct StreamCount {
+  std::size_t messages = 0, used = 0, dropped = 0;
+  std::string first_error;
+  nlohmann::json json() const {
+    return {{"messages", messages}, {"used", used}, {"dropped", dropped}, {"first_error", first_error}};
+  }
+};
+
+std::string schema_name(const formats::McapReader& r, const formats::McapChannel& c) {
+  const auto it = r.schemas().find(c.schema_id);
+  return it == r.schemas().end() ? std::string() : it->second.name;
+}
+
+// The topic to use for a stream: the configured one (which must exist), or the only channel
+// with one of `schemas` (in order of preference); empty when `optional` and none exists.
+std::string resolve(const formats::McapReader& r, const std::string& configured,
+                    std::initializer_list<std::string_view> schemas, std::string_view what, bool optional) {
+  if (!configured.empty()) {
+    for (const auto& [id, c] : r.channels())
+      if (c.topic == configured) return configured;
+    throw std::invalid_argument(fmt::format("replay: the bag has no topic '{}' (for the {})", configured, what));
+  }
+  for (const std::string_view schema : schemas) {
+    std::vector<std::string> topics;
+    for (const auto& [id, c] : r.channels())
+      if (c.message_encoding == "cdr" && schema_name(r, c) == schema) topics.push_back(c.topic);
+    if (topics.size() == 1) return topics.front();
+    if (topics.size() > 1)
+      throw std::invalid_argument(fmt::format("replay: several {} topics for the {} ({}); choose one with an option",
+                                              schema, what, fmt::join(topics, ", ")));
+  }
+  if (optional) return {};
+  throw std::invalid_argument(
+      fmt::format("replay: the bag has no {} topic (looked for {})", what, fmt::join(schemas, " or ")));
+}
+
+formats::foxglove::SceneUpdate tracks_scene(const pipeline::CycleDiagnostics& d, double t, const std::string& frame) {
+  formats::foxglove::SceneUpdate u;
+  u.deletions.push_back({t, formats::foxglove::SceneEntityDeletion::kAll, ""});
+  for (const auto& tr : d.tracks) {
+    formats::foxglove::SceneEntity e;
+    e.stamp = t;
+    e.frame_id = frame;
+    e.id = fmt::format("track {}", tr.id);
+    formats::foxglove::CylinderPrimitive c;
+    c.pose = Pose3::from_pose2(Pose2(tr.position, 0.0), 0.85);
+    c.size = {0.5, 0.5, 1.7};
+    const bool risky = tr.conflict && tr.conflict->risk;
+    c.color = risky ? formats::foxglove::Color{0.9, 0.1, 0.1, 0.8} : formats::foxglove::Color{0.1, 0.8, 0.2, 0.8};
+    e.cylinders.push_back(c);
+    if (!tr.horizon.empty()) {
+      formats::foxglove::LinePrimitive l;
+      for (const auto& h : tr.horizon) l.points.emplace_back(h.mean.x(), h.mean.y(), 0.05);
+      l.color = c.color;
+      e.lines.push_back(l);
+    }
+    u.entities.push_back(std::move(e));
+  }
+  return u;
+}
+
+}  // namespace
+
+nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& config,
+                          const std::filesystem::path& out_dir) {
+  if (!(config.control_period > 0.0 && config.control_period <= 10.0))
+    throw std::invalid_argument("replay: control_period must be in (0, 10] s");
+  if (!config.goal.empty() && config.goal.size() != 3) throw std::invalid_argument("replay: goal must be [x, y, yaw]");
+  formats::McapReader reader = formats::McapReader::open(bag);
+  const std::string lidar_topic =
+      resolve(reader, config.lidar_topic, {kCustomMsgSchemaName, kPointCloud2}, "LiDAR", false);
+  const std::string imu_topic = resolve(reader, config.imu_topic, {kImu}, "IMU", true);
+  const std::string odometry_topic =
+      config.odometry_topic == "none" ? std::string() : resolve(reader, config.odometry_topic, {kOdometry}, "odometry", true);
+  spdlog::info("replay: LiDAR {}, IMU {}, odometry {}", lidar_topic, imu_topic.empty() ? "(none)" : imu_topic,
+               odometry_topic.empty() ? "(none)" : odometry_topic);
+
+  pipeline::Pipeline pipe(config.pipeline);
+  const double accel_scale = config.imu_accel_in_g ? kStandardGravity : 1.0;
+  StreamCount lidar, imu, odometry;
+  std::size_t dropped_points = 0, cycles = 0, stopped_cycles = 0;
+  std::optional<double> epoch, next_step;
+  bool task_set = false;
+
+  std::filesystem::create_directories(out_dir);
+  std::ofstream diagnostics(out_dir / "diagnostics.jsonl");
+  formats::McapWriter out(out_dir / "run.mcap");
+  std::map<std::uint16_t, std::uint16_t> copied_channel;  // input channel -> output channel
+  std::map<std::uint16_t, std::uint16_t> copied_schema;
+  const auto twist = formats::ros2::twist_schema();
+  const std::uint16_t cmd_channel = out.add_channel(out.add_schema(twist.name, "ros2msg", twist.text), "/cmd_vel", "cdr");
+  const auto scene = formats::foxglove::scene_update_schema();
+  const std::uint16_t tracks_channel =
+      out.add_channel(out.add_schema(scene.name, "jsonschema", scene.text), "/stepaside/tracks", "json");
+  const std::string& frame = config.map_frame;
+
+  auto step_until = [&](double t) {
+    while (next_step && *next_step <= t) {
+      const double ts = *next_step;
+      if (!task_set && !config.goal.empty()) {
+        pipe.set_task(Task::go_to(Pose2(config.goal[0], config.goal[1], config.goal[2])), ts);
+        task_set = true;
+      }
+      const Command cmd = pipe.step(ts);
+      const auto& d = pipe.diagnostics();
+      ++cycles;
+      if (!d.stop_reason.empty()) ++stopped_cycles;
+      const auto ns = static_cast<std::uint64_t>(std::llround((ts + *epoch) * 1e9));
+      formats::ros2::Twist tw;
+      tw.linear = {cmd.vx, cmd.vy, 0.0};
+      tw.angular = {0.0, 0.0, cmd.wz};
+      out.write(cmd_channel, ns, ns, formats::ros2::encode(tw));
+      out.write(tracks_channel, ns, ns, formats::foxglove::to_json(tracks_scene(d, ts + *epoch, frame)));
+      diagnostics << nlohmann::json{{"t", ts},
+                                    {"robot", {d.robot.x(), d.robot.y(), d.robot.yaw}},
+                                    {"command", {d.command.vx, d.command.vy, d.command.wz}},
+                                    {"state", behavior::to_string(d.state)},
+                                    {"stop_reason", d.stop_reason},
+                                    {"tracks", d.tracks.size()},
+                                    {"step_ms", d.timings.total}}
+                         .dump()
+                  << "\n";
+      *next_step += config.control_period;
+    }
+  };
+
+  // A stamp (absolute s) on the replay's clock; nullopt when unusable.
+  auto relative = [&](double stamp) -> std::optional<double> {
+    if (!std::isfinite(stamp) || stamp < 0.0) return std::nullopt;
+    if (!epoch) {
+      epoch = std::floor(stamp);
+      next_step = stamp - *epoch + config.control_period;
+    }
+    return stamp - *epoch;
+  };
+
+  auto drop = [](StreamCount& s, const std::string& why) {
+    ++s.dropped;
+    if (s.first_error.empty()) s.first_error = why;
+  };
+
+  auto on_message = [&](const formats::McapMessageView& m) {
+    // Every message is kept in the output as it was.
+    auto it = copied_channel.find(m.channel.id);
+    if (it == copied_channel.end()) {
+      std::uint16_t schema_id = 0;
+      if (m.schema) {
+        auto s = copied_schema.find(m.schema->id);
+        if (s == copied_schema.end())
+          s = copied_schema.emplace(m.schema->id, out.add_schema(m.schema->name, m.schema->encoding, m.schema->data)).first;
+        schema_id = s->second;
+      }
+      it = copied_channel.emplace(m.channel.id, out.add_channel(schema_id, m.channel.topic, m.channel.message_encoding)).first;
+    }
+    out.write(it->second, m.log_time, m.publish_time, m.data);
+
+    const std::string& topic = m.channel.topic;
+    StreamCount* stream = topic == lidar_topic ? &lidar : topic == imu_topic ? &imu
+                          : topic == odometry_topic ? &odometry : nullptr;
+    if (stream == nullptr) return;
+    ++stream->messages;
+    try {
+      if (stream == &lidar) {
+        std::size_t dropped = 0;
+        PointFrame f = m.schema && m.schema->name == kCustomMsgSchemaName
+                           ? decode_livox_custom_msg(m.data, &dropped)
+                           : formats::ros2::from_point_cloud2(formats::ros2::decode_point_cloud2(m.data), &dropped);
+        const auto t = relative(f.stamp);
+        if (!t) return drop(lidar, "bad stamp");
+        step_until(*t);
+        f.stamp = *t;
+        dropped_points += dropped;
+        pipe.push_points(f);
+      } else if (stream == &imu) {
+        const auto msg = formats::ros2::decode_imu(m.data);
+        ImuSample s{msg.header.stamp.seconds(), msg.angular_velocity, accel_scale * msg.linear_acceleration};
+        const auto t = relative(s.stamp);
+        if (!t || !s.gyro.allFinite() || !s.accel.allFinite()) return drop(imu, "non-finite reading or bad stamp");
+        step_until(*t);
+        s.stamp = *t;
+        pipe.push_imu(s);
+      } else {
+        const auto msg = formats::ros2::decode_odometry(m.data);
+        const auto t = relative(msg.header.stamp.seconds());
+        const Eigen::Quaterniond q = msg.pose.orientation;
+        if (!t || !msg.pose.position.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
+          return drop(odometry, "non-finite pose or bad stamp");
+        step_until(*t);
+        pipe.push_odometry({*t, Pose3(q.normalized(), msg.pose.position),
+                            Command{msg.twist.linear.x(), msg.twist.linear.y(), msg.twist.angular.z()}});
+      }
+      ++stream->used;
+    } catch (const formats::FormatError& e) {
+      drop(*stream, e.what());
+    }
+  };
+
+  std::string input_error;
+  if (reader.indexed()) {
+    reader.read_indexed(on_message);
+  } else {
+    spdlog::warn("replay: {} has no index; reading it linearly", bag.string());
+    try {
+      reader.read_linear(on_message);
+    } catch (const formats::FormatError& e) {
+      input_error = e.what();
+      spdlog::error("replay: {} (replayed what came before)", input_error);
+    }
+  }
+  out.close();
+
+  nlohmann::json transitions = nlohmann::json::array();
+  for (const behavior::Transition& tr : pipe.behavior().transitions())
+    transitions.push_back({{"t", tr.t}, {"from", behavior::to_string(tr.from)}, {"to", behavior::to_string(tr.to)},
+                           {"reason", tr.reason}});
+  nlohmann::json summary = {{"bag", bag.string()},
+                            {"topics", {{"lidar", lidar_topic}, {"imu", imu_topic}, {"odometry", odometry_topic}}},
+                            {"lidar", lidar.json()},
+                            {"imu", imu.json()},
+                            {"odometry", odometry.json()},
+                            {"dropped_points", dropped_points},
+                            {"cycles", cycles},
+                            {"stopped_cycles", stopped_cycles},
+                            {"perception", config.pipeline.perception},
+                            {"input_error", input_error},
+                            {"behaviour_transitions", transitions}};
+  std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
+  return summary;
+}
+
+}  // namespace stepaside::ros2

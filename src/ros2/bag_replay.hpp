@@ -1,0 +1,53 @@
+#pragma once
+// `stepaside replay BAG.mcap --out DIR`: the Pipeline offline on a ROS 2 bag stored as MCAP
+// (livox_ros_driver2/CustomMsg or sensor_msgs/PointCloud2 with per-point time, sensor_msgs/Imu,
+// optionally nav_msgs/Odometry as external odometry). Topics come from the config or are
+// detected by schema name. Messages are fed in log-time order with their header stamps, and the
+// Pipeline steps every control period of that clock, exactly as `stepaside node` would live.
+//
+// Writes DIR/summary.json (topics, per-stream message counts with how many were dropped and
+// why, cycles, safety stops, behaviour transitions), DIR/diagnostics.jsonl (one line per
+// cycle) and DIR/run.mcap (the inputs as they were, plus /cmd_vel as geometry_msgs/Twist and
+// the tracks as foxglove.SceneUpdate). A message that does not decode is dropped and counted;
+// a bag that is not MCAP, or is truncated, gives a clear error (a truncated one after
+// replaying what it held).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/pipeline_config.hpp"
+
+namespace stepaside::ros2 {
+
+struct ReplayConfig {
+  std::string lidar_topic;     ///< empty: the CustomMsg or PointCloud2 channel
+  std::string imu_topic;       ///< empty: the Imu channel
+  std::string odometry_topic;  ///< empty: the Odometry channel if there is exactly one; "none": no odometry
+  bool imu_accel_in_g = true;  ///< the Livox driver's unit
+  double control_period = 0.1; ///< s
+  std::vector<double> goal;    ///< [x, y, yaw] to go to; empty: stay
+  std::string map_frame = "odom";  ///< frame of the odometry's poses (and of the tracks written out)
+  pipeline::PipelineConfig pipeline;
+
+  template <class V>
+  void visit(V& v) {
+    v("lidar_topic", lidar_topic, "LiDAR topic; empty: detected by schema (CustomMsg, else PointCloud2)");
+    v("imu_topic", imu_topic, "IMU topic; empty: detected by schema");
+    v("odometry_topic", odometry_topic, "external odometry topic; empty: detected; none: not used");
+    v("imu_accel_in_g", imu_accel_in_g, "linear_acceleration is in g (Livox driver) and is scaled by 9.80665");
+    v("control_period", control_period, "Pipeline cycle period on the bag's clock, s");
+    v("goal", goal, "[x, y, yaw] in the odometry frame to go to; empty: hold the start pose");
+    v("map_frame", map_frame, "frame of the odometry's poses and of the tracks in run.mcap");
+    v("pipeline", pipeline, "the Pipeline");
+  }
+};
+
+/// Replays `bag` into `out_dir`; returns the summary. Throws formats::FormatError for a file
+/// that cannot be read at all, std::invalid_argument for topics that cannot be resolved.
+nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& config,
+                          const std::filesystem::path& out_dir);
+
+}  // namespace stepaside::ros2

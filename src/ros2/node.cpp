@@ -1,0 +1,277 @@
+#include "ros2/node.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "formats/format_error.hpp"
+#include "formats/ros2_point_cloud.hpp"
+#include "ros2/dds.hpp"
+#include "ros2/messages.hpp"
+
+namespace stepaside::ros2 {
+
+namespace {
+
+constexpr double kStandardGravity = 9.80665;
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+void validate(const Ros2NodeConfig& c) {
+  auto fail = [](std::string_view field, std::string why) {
+    throw std::invalid_argument(fmt::format("node config: {}: {}", field, why));
+  };
+  if (c.domain_id < -1 || c.domain_id > 232) fail("domain_id", "must be -1 or 0..232");
+  if (c.lidar_format != "pointcloud2" && c.lidar_format != "livox_custom")
+    fail("lidar_format", fmt::format("'{}' is not pointcloud2 or livox_custom", c.lidar_format));
+  if (!(c.control_rate > 0.0 && c.control_rate <= 1000.0)) fail("control_rate", "must be in (0, 1000] Hz");
+  if (c.clock != "sensor" && c.clock != "system") fail("clock", fmt::format("'{}' is not sensor or system", c.clock));
+  if (!c.goal.empty() && c.goal.size() != 3) fail("goal", "must be [x, y, yaw] or empty");
+  for (const std::string* topic : {&c.lidar_topic, &c.imu_topic, &c.goal_topic, &c.cmd_vel_topic,
+                                   &c.odometry_out_topic, &c.markers_topic, &c.avoidance_point_topic, &c.state_topic})
+    dds_topic_name(*topic);
+  if (!c.odometry_topic.empty()) dds_topic_name(c.odometry_topic);
+  for (const std::string* q : {&c.lidar_qos, &c.imu_qos, &c.odometry_qos, &c.goal_qos}) QosProfile::from_name(*q);
+  pipeline::validate(c.pipeline);
+}
+
+struct Ros2Node::Impl {
+  Ros2NodeConfig config;
+  Participant participant;
+  std::optional<Reader<sensor_msgs_msg_dds__PointCloud2_>> cloud_in;
+  std::optional<Reader<livox_ros_driver2_msg_dds__CustomMsg_>> livox_in;
+  Reader<sensor_msgs_msg_dds__Imu_> imu_in;
+  std::optional<Reader<nav_msgs_msg_dds__Odometry_>> odometry_in;
+  Reader<geometry_msgs_msg_dds__PoseStamped_> goal_in;
+  Writer<geometry_msgs_msg_dds__Twist_> cmd_out;
+  Writer<nav_msgs_msg_dds__Odometry_> odometry_out;
+  Writer<visualization_msgs_msg_dds__MarkerArray_> markers_out;
+  Writer<geometry_msgs_msg_dds__PoseStamped_> avoidance_out;
+  Writer<std_msgs_msg_dds__String_> state_out;
+  WaitSet waitset;
+  pipeline::Pipeline pipeline;
+
+  double accel_scale;
+  std::optional<double> epoch;           ///< absolute s of relative time 0
+  std::optional<double> newest_stamp;    ///< relative s (sensor clock)
+  Clock::time_point newest_stamp_wall{};
+  double last_cycle_t = -std::numeric_limits<double>::infinity();
+  Clock::time_point next_cycle = Clock::now();
+  std::optional<Pose2> goal;
+  bool task_set = false;
+  std::string last_stop_reason = "(start)";
+  std::set<std::string> logged;  ///< rejection kinds already logged
+  double pipeline_ms = 0.0;      ///< time inside the Pipeline during this spin
+  double overhead_ms = 0.0;      ///< the node's own time since the last cycle
+  MarkerArrayOut markers;
+
+  Impl(const Ros2NodeConfig& c, const OccupancyGrid* map)
+      : config((validate(c), c)),
+        participant(c.domain_id >= 0 ? static_cast<std::uint32_t>(c.domain_id) : domain_from_environment()),
+        imu_in(participant, sensor_msgs_msg_dds__Imu__desc, c.imu_topic, QosProfile::from_name(c.imu_qos)),
+        goal_in(participant, geometry_msgs_msg_dds__PoseStamped__desc, c.goal_topic, QosProfile::from_name(c.goal_qos)),
+        cmd_out(participant, geometry_msgs_msg_dds__Twist__desc, c.cmd_vel_topic, QosProfile::default_profile()),
+        odometry_out(participant, nav_msgs_msg_dds__Odometry__desc, c.odometry_out_topic, QosProfile::default_profile()),
+        markers_out(participant, visualization_msgs_msg_dds__MarkerArray__desc, c.markers_topic,
+                    QosProfile::default_profile()),
+        avoidance_out(participant, geometry_msgs_msg_dds__PoseStamped__desc, c.avoidance_point_topic,
+                      QosProfile::default_profile()),
+        state_out(participant, std_msgs_msg_dds__String__desc, c.state_topic, QosProfile::default_profile()),
+        waitset(participant),
+        pipeline(c.pipeline, map),
+        accel_scale(c.imu_accel_in_g ? kStandardGravity : 1.0) {
+    const QosProfile lidar_qos = QosProfile::from_name(c.lidar_qos);
+    if (c.lidar_format == "pointcloud2") {
+      cloud_in.emplace(participant, sensor_msgs_msg_dds__PointCloud2__desc, c.lidar_topic, lidar_qos);
+      waitset.attach(cloud_in->handle());
+    } else {
+      livox_in.emplace(participant, livox_ros_driver2_msg_dds__CustomMsg__desc, c.lidar_topic, lidar_qos);
+      waitset.attach(livox_in->handle());
+    }
+    waitset.attach(imu_in.handle());
+    waitset.attach(goal_in.handle());
+    if (!c.odometry_topic.empty()) {
+      odometry_in.emplace(participant, nav_msgs_msg_dds__Odometry__desc, c.odometry_topic,
+                          QosProfile::from_name(c.odometry_qos));
+      waitset.attach(odometry_in->handle());
+    }
+    if (c.clock == "system") epoch = std::floor(system_now());
+    if (!c.goal.empty()) goal = Pose2(c.goal[0], c.goal[1], c.goal[2]);
+  }
+
+  static double system_now() {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  }
+
+  void reject(NodeStats& stats, const std::string& kind, const std::string& why) {
+    ++stats.rejected;
+    if (logged.insert(kind).second) spdlog::warn("node: dropping {} ({}); further ones are only counted", kind, why);
+  }
+
+  /// A sensor stamp (absolute s) in the node's time, feeding the sensor clock; nullopt if unusable.
+  std::optional<double> relative(double stamp_abs) {
+    if (!std::isfinite(stamp_abs) || stamp_abs < 0.0) return std::nullopt;
+    if (!epoch) epoch = std::floor(stamp_abs);
+    const double t = stamp_abs - *epoch;
+    if (config.clock == "sensor" && (!newest_stamp || t > *newest_stamp)) {
+      newest_stamp = t;
+      newest_stamp_wall = Clock::now();
+    }
+    return t;
+  }
+
+  std::optional<double> now() const {
+    if (config.clock == "system") return system_now() - *epoch;
+    if (!newest_stamp) return std::nullopt;
+    return *newest_stamp + std::chrono::duration<double>(Clock::now() - newest_stamp_wall).count();
+  }
+
+  template <class F>
+  void timed(F&& f) {
+    const auto start = Clock::now();
+    f();
+    pipeline_ms += ms_since(start);
+  }
+
+  void push_frame(NodeStats& stats, PointFrame frame, std::size_t dropped) {
+    const auto t = relative(frame.stamp);
+    if (!t) return reject(stats, "LiDAR frame with a bad stamp", fmt::format("stamp {}", frame.stamp));
+    frame.stamp = *t;
+    stats.dropped_points += dropped;
+    ++stats.lidar_frames;
+    timed([&] { pipeline.push_points(frame); });
+  }
+
+  void take_all(NodeStats& stats) {
+    if (cloud_in)
+      cloud_in->take([&](const sensor_msgs_msg_dds__PointCloud2_& m) {
+        try {
+          std::size_t dropped = 0;
+          PointFrame f = formats::ros2::from_point_cloud2(from_dds(m), &dropped);
+          push_frame(stats, std::move(f), dropped);
+        } catch (const formats::FormatError& e) {
+          reject(stats, "PointCloud2 with a bad layout", e.what());
+        }
+      });
+    if (livox_in)
+      livox_in->take([&](const livox_ros_driver2_msg_dds__CustomMsg_& m) {
+        std::size_t dropped = 0;
+        PointFrame f = livox_to_frame(m, &dropped);
+        push_frame(stats, std::move(f), dropped);
+      });
+    imu_in.take([&](const sensor_msgs_msg_dds__Imu_& m) {
+      auto s = imu_from_dds(m, accel_scale);
+      const auto t = s ? relative(s->stamp) : std::nullopt;
+      if (!t) return reject(stats, "Imu message", "non-finite reading or bad stamp");
+      s->stamp = *t;
+      ++stats.imu_samples;
+      timed([&] { pipeline.push_imu(*s); });
+    });
+    if (odometry_in)
+      odometry_in->take([&](const nav_msgs_msg_dds__Odometry_& m) {
+        auto o = odometry_from_dds(m);
+        const auto t = o ? relative(o->t) : std::nullopt;
+        if (!t) return reject(stats, "Odometry message", "non-finite pose or twist, or bad stamp");
+        o->t = *t;
+        ++stats.odometry;
+        timed([&] { pipeline.push_odometry(*o); });
+      });
+    goal_in.take([&](const geometry_msgs_msg_dds__PoseStamped_& m) {
+      const std::string frame = m.header.frame_id ? m.header.frame_id : "";
+      if (frame != config.map_frame)
+        return reject(stats, "goal", fmt::format("frame '{}', expected '{}'", frame, config.map_frame));
+      const auto g = goal_from_dds(m);
+      if (!g) return reject(stats, "goal", "non-finite pose");
+      ++stats.goals;
+      // RViz and simulators may repeat a goal: only a new one restarts the task.
+      if (goal && (goal->t - g->t).norm() < 1e-3 && std::abs(goal->yaw - g->yaw) < 1e-3) return;
+      goal = *g;
+      task_set = false;
+    });
+  }
+
+  void cycle(NodeStats& stats, double t) {
+    if (goal && !task_set) {
+      spdlog::info("node: goal ({:.2f}, {:.2f}, {:.2f})", goal->x(), goal->y(), goal->yaw);
+      timed([&] { pipeline.set_task(Task::go_to(*goal), t); });
+      task_set = true;
+    }
+    Command cmd;
+    timed([&] { cmd = pipeline.step(t); });
+    ++stats.cycles;
+    const pipeline::CycleDiagnostics& d = pipeline.diagnostics();
+    cmd_out.write(to_dds(cmd));
+    if (d.stop_reason != last_stop_reason) {
+      if (!d.stop_reason.empty())
+        spdlog::warn("node: t={:.2f} s: stopping: {}", t, d.stop_reason);
+      else if (last_stop_reason != "(start)")
+        spdlog::info("node: t={:.2f} s: moving again", t);
+      last_stop_reason = d.stop_reason;
+    }
+    const double t_abs = t + *epoch;
+    const Pose3 pose = Pose3::from_pose2(d.robot);
+    odometry_out.write(to_dds_odometry(pose, d.command, t_abs, config.map_frame.c_str(), config.base_frame.c_str()));
+    to_dds(d.tracks, t_abs, config.map_frame, markers);
+    markers_out.write(markers.message);
+    if (d.avoidance)
+      avoidance_out.write(to_dds_pose(Pose3::from_pose2(Pose2(d.avoidance->point, 0.0)), t_abs,
+                                      config.map_frame.c_str()));
+    std::string state = behavior::to_string(d.state);
+    if (!d.stop_reason.empty()) state += ": stopped: " + d.stop_reason;
+    std_msgs_msg_dds__String_ s{state.data()};
+    state_out.write(s);
+  }
+};
+
+Ros2Node::Ros2Node(const Ros2NodeConfig& config, const OccupancyGrid* known_map)
+    : impl_(std::make_unique<Impl>(config, known_map)) {}
+
+Ros2Node::~Ros2Node() = default;
+
+const pipeline::Pipeline& Ros2Node::pipeline() const { return impl_->pipeline; }
+
+void Ros2Node::spin_once(std::chrono::milliseconds max_wait) {
+  Impl& n = *impl_;
+  const auto until = std::min(n.next_cycle, Clock::now() + max_wait);
+  n.waitset.wait(std::max(Clock::duration::zero(), until - Clock::now()));
+  const auto start = Clock::now();
+  n.pipeline_ms = 0.0;
+  n.take_all(stats_);
+  bool cycled = false;
+  if (Clock::now() >= n.next_cycle) {
+    const auto period =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / n.config.control_rate));
+    n.next_cycle += period;
+    if (n.next_cycle < Clock::now()) n.next_cycle = Clock::now() + period;  // overran: do not burst
+    if (const auto t = n.now()) {
+      // Time never goes backwards for the Pipeline (the sensor clock may jump back by wall jitter).
+      const double tc = std::max(*t, n.last_cycle_t + 1e-6);
+      n.last_cycle_t = tc;
+      n.cycle(stats_, tc);
+      cycled = true;
+    } else {
+      // Nothing received yet: hold still, say so once.
+      n.cmd_out.write(to_dds(Command{}));
+      if (n.logged.insert("waiting").second) spdlog::info("node: waiting for the first sensor message");
+    }
+  }
+  n.overhead_ms += ms_since(start) - n.pipeline_ms;
+  if (cycled) {
+    // The last hour at 10 Hz is plenty for statistics; older entries go.
+    if (stats_.overhead_ms.size() >= 36000) stats_.overhead_ms.erase(stats_.overhead_ms.begin(), stats_.overhead_ms.begin() + 18000);
+    stats_.overhead_ms.push_back(n.overhead_ms);
+    n.overhead_ms = 0.0;
+  }
+}
+
+}  // namespace stepaside::ros2

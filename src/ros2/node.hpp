@@ -1,0 +1,61 @@
+#pragma once
+// The Pipeline live on ROS 2 topics (`stepaside node`). Each spin_once() takes every message
+// that arrived, converts it and pushes it into the Pipeline, and when a control period is due
+// steps the Pipeline and publishes its outputs:
+//
+//   in   lidar_topic (PointCloud2 with per-point time, or Livox CustomMsg), imu_topic (Imu),
+//        odometry_topic (Odometry, optional), goal_topic (PoseStamped)
+//   out  cmd_vel_topic (Twist; zero and a logged reason when a needed sensor is stale),
+//        odometry_out_topic (Odometry), markers_topic (MarkerArray), avoidance_point_topic
+//        (PoseStamped, while avoiding), state_topic (String)
+//
+// Time: the first stamp received fixes the epoch (whole seconds), and the Pipeline runs in
+// seconds since it (core/time.hpp); outgoing stamps are absolute again.
+//
+//   Ros2Node node(config, map.get());
+//   while (!stop) node.spin_once();
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/occupancy_grid.hpp"
+#include "pipeline/pipeline.hpp"
+#include "ros2/node_config.hpp"
+
+namespace stepaside::ros2 {
+
+/// What the node received, rejected and spent.
+struct NodeStats {
+  std::size_t lidar_frames = 0, imu_samples = 0, odometry = 0, goals = 0;
+  std::size_t rejected = 0;       ///< messages that could not be used (each logged once per kind)
+  std::size_t dropped_points = 0; ///< non-finite points removed from usable frames
+  std::size_t cycles = 0;
+  /// Wall ms per cycle spent in the node itself (taking, converting, publishing), without the
+  /// time inside the Pipeline's push_* and step: what the node adds over the in-process Pipeline.
+  std::vector<double> overhead_ms;
+};
+
+class Ros2Node {
+ public:
+  /// Creates the participant, readers and writers. Throws std::invalid_argument for a bad
+  /// config, DdsError when DDS refuses.
+  Ros2Node(const Ros2NodeConfig& config, const OccupancyGrid* known_map);
+  ~Ros2Node();
+
+  /// Waits for data up to the next control period (at most `max_wait`), handles it, and runs
+  /// a cycle when one is due.
+  void spin_once(std::chrono::milliseconds max_wait = std::chrono::milliseconds(100));
+
+  const NodeStats& stats() const { return stats_; }
+  const pipeline::Pipeline& pipeline() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  NodeStats stats_;
+};
+
+}  // namespace stepaside::ros2

@@ -1,0 +1,81 @@
+#pragma once
+// Everything `stepaside node --config robot.yaml` reads (config/robot.yaml is a sample): which
+// topics carry what (remappable: every name is a field), their QoS, the frames, the control rate
+// and the Pipeline's own settings. Topic names are absolute ROS names; on the wire they become
+// "rt/<name>" (ros2/dds.hpp).
+
+#include <string>
+#include <vector>
+
+#include "pipeline/pipeline_config.hpp"
+
+namespace stepaside::ros2 {
+
+struct Ros2NodeConfig {
+  int domain_id = -1;  ///< -1: ROS_DOMAIN_ID (default 0)
+
+  // Inputs.
+  std::string lidar_topic = "/livox/lidar";
+  std::string lidar_format = "pointcloud2";  ///< or "livox_custom" (livox_ros_driver2/CustomMsg)
+  std::string lidar_qos = "sensor_data";
+  std::string imu_topic = "/livox/imu";
+  std::string imu_qos = "sensor_data";
+  bool imu_accel_in_g = true;  ///< the Livox driver publishes linear_acceleration in g
+  std::string odometry_topic;  ///< empty: no external odometry (then perception must not need it)
+  std::string odometry_qos = "sensor_data";
+  std::string goal_topic = "/goal_pose";
+  std::string goal_qos = "default";
+
+  // Outputs.
+  std::string cmd_vel_topic = "/cmd_vel";
+  std::string odometry_out_topic = "/stepaside/odom";
+  std::string markers_topic = "/stepaside/tracks";
+  std::string avoidance_point_topic = "/stepaside/avoidance_point";
+  std::string state_topic = "/stepaside/state";
+
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  double control_rate = 10.0;  ///< Hz
+  /// "sensor": the node's clock is the newest sensor stamp, advanced by wall time since it
+  /// arrived (right for a robot, a simulator or a bag: no clock synchronisation needed, and a
+  /// silent sensor still lets time run so the watchdog fires). "system": the wall clock (the
+  /// robot's sensors are stamped by a synchronised system clock).
+  std::string clock = "sensor";
+  std::string map;            ///< map_server YAML of the known map (relative to the config file); empty: none
+  std::vector<double> goal;   ///< [x, y, yaw] in map_frame to go to at start; empty: wait for goal_topic
+
+  pipeline::PipelineConfig pipeline;
+
+  template <class V>
+  void visit(V& v) {
+    v("domain_id", domain_id, "DDS domain; -1 takes ROS_DOMAIN_ID (0 when unset)");
+    v("lidar_topic", lidar_topic, "LiDAR input topic");
+    v("lidar_format", lidar_format,
+      "pointcloud2 (sensor_msgs/PointCloud2 with a per-point time field) or livox_custom (livox_ros_driver2/CustomMsg)");
+    v("lidar_qos", lidar_qos, "sensor_data (best effort, matches any publisher) or default (reliable)");
+    v("imu_topic", imu_topic, "sensor_msgs/Imu input topic");
+    v("imu_qos", imu_qos, "sensor_data or default");
+    v("imu_accel_in_g", imu_accel_in_g, "linear_acceleration is in g (the Livox driver's unit) and is scaled by 9.80665");
+    v("odometry_topic", odometry_topic, "nav_msgs/Odometry of the base in map_frame (external odometry); empty: none");
+    v("odometry_qos", odometry_qos, "sensor_data or default");
+    v("goal_topic", goal_topic, "geometry_msgs/PoseStamped goals in map_frame (RViz, Foxglove)");
+    v("goal_qos", goal_qos, "sensor_data or default");
+    v("cmd_vel_topic", cmd_vel_topic, "geometry_msgs/Twist output (reliable)");
+    v("odometry_out_topic", odometry_out_topic, "nav_msgs/Odometry: the pose the pipeline used and the command");
+    v("markers_topic", markers_topic, "visualization_msgs/MarkerArray: tracks, velocities, predicted paths");
+    v("avoidance_point_topic", avoidance_point_topic, "geometry_msgs/PoseStamped: the avoidance point x* (eq. 8)");
+    v("state_topic", state_topic, "std_msgs/String: the behaviour state and, when stopped, why");
+    v("map_frame", map_frame, "frame of poses, goals and markers");
+    v("base_frame", base_frame, "the robot's body frame (child_frame_id of the odometry)");
+    v("control_rate", control_rate, "Pipeline cycles and cmd_vel messages per second, Hz");
+    v("clock", clock, "sensor (newest sensor stamp advanced by wall time) or system (wall clock)");
+    v("map", map, "map_server YAML of the known map, relative to this file; empty: open floor");
+    v("goal", goal, "[x, y, yaw] in map_frame to go to at start; empty: wait for a goal message");
+    v("pipeline", pipeline, "the Pipeline (stepaside defaults lists every field)");
+  }
+};
+
+/// Throws std::invalid_argument naming the field for a value the node cannot work with.
+void validate(const Ros2NodeConfig& config);
+
+}  // namespace stepaside::ros2

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Two processes over DDS on loopback, as on a robot: `stepaside sim --dds` publishes the LiDAR,
+# IMU and true odometry of a corridor run and takes /cmd_vel; `stepaside node` runs the Pipeline
+# on those topics. Passes when the robot reaches its goal without a collision and the node's own
+# time per cycle (DDS, conversions, publishing) has a median of at most 1 ms.
+#   dds_closed_loop.sh STEPASIDE_BINARY SOURCE_DIR OUT_DIR
+set -euo pipefail
+bin=$1 src=$2 out=$3
+rm -rf "$out" && mkdir -p "$out"
+# A domain of its own per run, so parallel tests and other DDS users on the host do not mix in.
+domain=$(( 150 + $$ % 80 ))
+
+"$bin" node --config "$src/tests/ros2/node_truth_odometry.yaml" --domain "$domain" --duration 55 \
+  --stats "$out/node_stats.json" > "$out/node.log" 2>&1 &
+node_pid=$!
+stop_node() { kill -INT "$node_pid" 2>/dev/null || true; wait "$node_pid" 2>/dev/null || true; }
+trap stop_node EXIT
+
+"$bin" sim "$src/tests/ros2/corridor_dds.yaml" --dds --publish-odometry --stop-at-goal --domain "$domain" \
+  --out "$out" 2>&1 | tee "$out/sim.log"
+stop_node
+trap - EXIT
+cat "$out/node.log"
+
+summary="$out/summary.json"
+fail() { echo "FAIL: $*"; cat "$summary"; exit 1; }
+grep -q '"goal_reached": true' "$summary" || fail "the robot did not reach its goal"
+grep -q '"collisions": 0,' "$summary" || fail "the robot collided"
+grep -q '"commands_received": 0,' "$summary" && fail "the simulator received no /cmd_vel"
+median=$(sed -n 's/.*"overhead_ms_median": \([0-9.e+-]*\).*/\1/p' "$out/node_stats.json")
+[[ -n "$median" ]] || fail "no node statistics"
+awk -v m="$median" 'BEGIN { exit !(m <= 1.0) }' || fail "the node adds ${median} ms per cycle (limit 1 ms)"
+echo "PASS: goal reached without collision over DDS; node overhead median ${median} ms per cycle"

@@ -1,0 +1,81 @@
+// ROS 2 naming and a real DDS round trip inside one process (two participants on a domain of
+// their own, so parallel test runs do not hear each other).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+#include <unistd.h>
+
+#include "ros2/dds.hpp"
+#include "ros2/messages.hpp"
+
+namespace stepaside::ros2 {
+namespace {
+
+TEST(TopicName, RosNamesGetTheRtPrefix) {
+  EXPECT_EQ(dds_topic_name("/cmd_vel"), "rt/cmd_vel");
+  EXPECT_EQ(dds_topic_name("/livox/lidar"), "rt/livox/lidar");
+}
+
+TEST(TopicName, NamesRosWouldRejectAreRefused) {
+  for (const char* bad : {"cmd_vel", "", "/", "/a//b", "/a/", "/a b", "/1abc", "/a/2b", "/a-b"})
+    EXPECT_THROW(dds_topic_name(bad), std::invalid_argument) << bad;
+  EXPECT_THROW(dds_topic_name("/" + std::string(300, 'a')), std::invalid_argument);
+}
+
+TEST(Domain, RosDomainIdIsHonouredAndChecked) {
+  ::setenv("ROS_DOMAIN_ID", "42", 1);
+  EXPECT_EQ(domain_from_environment(), 42u);
+  ::setenv("ROS_DOMAIN_ID", "abc", 1);
+  EXPECT_THROW(domain_from_environment(), std::invalid_argument);
+  ::setenv("ROS_DOMAIN_ID", "500", 1);
+  EXPECT_THROW(domain_from_environment(), std::invalid_argument);
+  ::unsetenv("ROS_DOMAIN_ID");
+  EXPECT_EQ(domain_from_environment(), 0u);
+}
+
+TEST(Qos, ProfilesAreRos2s) {
+  EXPECT_FALSE(QosProfile::sensor_data().reliable);
+  EXPECT_EQ(QosProfile::sensor_data().depth, 5);
+  EXPECT_TRUE(QosProfile::default_profile().reliable);
+  EXPECT_EQ(QosProfile::default_profile().depth, 10);
+  EXPECT_THROW(QosProfile::from_name("fast"), std::invalid_argument);
+}
+
+TEST(Dds, TwistTravelsBetweenParticipants) {
+  const std::uint32_t domain = 100 + static_cast<std::uint32_t>(::getpid() % 100);
+  Participant a(domain), b(domain);
+  Writer<geometry_msgs_msg_dds__Twist_> w(a, geometry_msgs_msg_dds__Twist__desc, "/cmd_vel",
+                                          QosProfile::default_profile());
+  Reader<geometry_msgs_msg_dds__Twist_> r(b, geometry_msgs_msg_dds__Twist__desc, "/cmd_vel",
+                                          QosProfile::sensor_data());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (w.matched() == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(w.matched(), 1u) << "the best-effort reader did not match the reliable writer";
+  w.write(to_dds(Command{0.5, -0.25, 0.1}));
+  std::optional<Command> got;
+  WaitSet ws(b);
+  ws.attach(r.handle());
+  while (!got && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(std::chrono::milliseconds(100));
+    r.take([&](const geometry_msgs_msg_dds__Twist_& m) { got = command_from_dds(m); });
+  }
+  ASSERT_TRUE(got);
+  EXPECT_DOUBLE_EQ(got->vx, 0.5);
+  EXPECT_DOUBLE_EQ(got->vy, -0.25);
+  EXPECT_DOUBLE_EQ(got->wz, 0.1);
+}
+
+TEST(Dds, ABestEffortWriterDoesNotMatchAReliableReader) {
+  const std::uint32_t domain = 100 + static_cast<std::uint32_t>((::getpid() + 37) % 100);
+  Participant a(domain), b(domain);
+  Writer<std_msgs_msg_dds__String_> w(a, std_msgs_msg_dds__String__desc, "/state", QosProfile::sensor_data());
+  Reader<std_msgs_msg_dds__String_> r(b, std_msgs_msg_dds__String__desc, "/state", QosProfile::default_profile());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(w.matched(), 0u);
+}
+
+}  // namespace
+}  // namespace stepaside::ros2
