@@ -9,6 +9,8 @@ namespace stepaside::cli {
 
 void add_sim_command(CLI::App& app);       // stepaside sim
 void add_defaults_command(CLI::App& app);  // stepaside defaults
+void add_node_command(CLI::App& app);      // stepaside node
+void add_replay_command(CLI::App& app);    // stepaside replay
 void add_bench_command(CLI::App& app);     // stepaside bench
 
 /// The `eval` parent command, created on first use: each `eval X` adds itself under it.

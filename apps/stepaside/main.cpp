@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "stepaside 0.1.0");
   stepaside::cli::add_sim_command(app);
   stepaside::cli::add_defaults_command(app);
+  stepaside::cli::add_node_command(app);
+  stepaside::cli::add_replay_command(app);
   stepaside::cli::add_bench_command(app);
   stepaside::cli::add_eval_prediction_command(app);
   stepaside::cli::add_eval_perception_command(app);
