@@ -29,6 +29,7 @@ stepaside_test_dir(planning stepaside_planning stepaside_sim)
 stepaside_test_dir(behavior stepaside_behavior)
 stepaside_test_dir(pipeline stepaside_pipeline stepaside_sim)
 stepaside_test_dir(eval stepaside_eval)
+stepaside_test_dir(ros2 stepaside_ros2)
 
 # End-to-end: the CLI runs a scenario and headless Chromium opens its report.
 add_test(NAME report_opens_in_chromium
@@ -42,3 +43,10 @@ add_test(NAME run_mcap_validates_with_npm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/check_run_mcap.sh $<TARGET_FILE:stepaside>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/node)
 set_tests_properties(run_mcap_validates_with_npm PROPERTIES LABELS integration TIMEOUT 300)
+
+# Two processes over DDS on loopback (tests/ros2): `stepaside sim --dds` and `stepaside node`
+# close the loop on a corridor; the robot must reach its goal without collision.
+add_test(NAME dds_closed_loop
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/dds_closed_loop.sh $<TARGET_FILE:stepaside>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros2)
+set_tests_properties(dds_closed_loop PROPERTIES LABELS integration TIMEOUT 120)
