@@ -14,6 +14,9 @@ PipelineController::PipelineController(std::string name, const pipeline::Pipelin
                                        const sim::Scenario& scenario)
     : name_(std::move(name)), pipeline_(config, known_map(scenario)) {
   pipeline_.set_task(scenario.robot.task, 0.0);
+  // A robot knows where it stands in its map when it starts (its localisation, or the operator
+  // placing it): the scenario's start pose at the standing trunk height.
+  pipeline_.set_initial_pose(Pose3::from_pose2(scenario.robot.start, scenario.robot.gait.body_height), 0.0);
 }
 
 Command PipelineController::step(const sim::SensorData& data) {

@@ -1,7 +1,9 @@
 #pragma once
 // The Pipeline as the simulator's controller: each control period it pushes the period's LiDAR
 // frames and IMU samples (and, with truth perception, the true base pose and people), steps the
-// pipeline and returns its command. The same Pipeline runs on a robot behind the ROS 2 node.
+// pipeline and returns its command. The pipeline starts from the scenario's start pose (what a
+// robot's localisation or operator would give it): with full perception the odometry starts
+// there, in the known map's frame. The same Pipeline runs on a robot behind the ROS 2 node.
 
 #include <vector>
 
