@@ -5,7 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <array>
+#include <limits>
+#include <optional>
 #include <stdexcept>
+
+#include "eval/pipeline_controller.hpp"
 
 namespace stepaside::eval {
 
@@ -51,6 +56,49 @@ nlohmann::json run_lengths(const OccupancyGrid& g) {
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
+// value * 100 rounded into an int16: lengths in centimetres (+-327 m around the origin, ample
+// for a building), scores in hundredths.
+void append_hundredths(std::string& bytes, double value) {
+  const auto v = static_cast<std::int16_t>(std::lround(std::clamp(value * 100.0, -32767.0, 32767.0)));
+  bytes.append(reinterpret_cast<const char*>(&v), 2);
+}
+
+bool finite(const Eigen::Vector2d& p) { return p.allFinite(); }
+
+// Rounded to the centimetre, [x, y, x, y, ...]: polylines (band, paths) as plain JSON.
+nlohmann::json polyline_cm(const std::vector<Eigen::Vector2d>& points, int& dropped) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& p : points) {
+    if (!finite(p)) {
+      ++dropped;
+      continue;
+    }
+    out.push_back(round_to(p.x(), 0.01));
+    out.push_back(round_to(p.y(), 0.01));
+  }
+  return out;
+}
+
+// The 95 % confidence ellipse of a 2D Gaussian: semi-axes sqrt(chi2_2(0.95) * lambda_i) along the
+// covariance's eigenvectors (closed form for a symmetric 2x2), [x, y, major, minor, angle].
+std::optional<std::array<double, 5>> ellipse95(const perception::PositionPrediction& p) {
+  constexpr double kChi2TwoDof95 = 5.991;
+  const Eigen::Matrix2d& c = p.covariance;
+  if (!finite(p.mean) || !c.allFinite()) return std::nullopt;
+  const double mean_var = 0.5 * (c(0, 0) + c(1, 1));
+  const double half_diff = 0.5 * (c(0, 0) - c(1, 1));
+  const double r = std::hypot(half_diff, 0.5 * (c(0, 1) + c(1, 0)));
+  const double major = std::sqrt(kChi2TwoDof95 * std::max(0.0, mean_var + r));
+  const double minor = std::sqrt(kChi2TwoDof95 * std::max(0.0, mean_var - r));
+  const double angle = 0.5 * std::atan2(c(0, 1) + c(1, 0), 2.0 * half_diff);
+  return std::array<double, 5>{round_to(p.mean.x(), 0.01), round_to(p.mean.y(), 0.01), round_to(major, 0.01),
+                               round_to(minor, 0.01), round_to(angle, 0.01)};
+}
+
+nlohmann::json optional_number(const std::optional<double>& v, double step) {
+  return v && std::isfinite(*v) ? nlohmann::json(round_to(*v, step)) : nlohmann::json();
+}
+
 // Poses along a trajectory for queries in increasing time: the cursor only moves forward, so a
 // frame's time-ordered points cost one pass over the samples.
 class TrajectoryCursor {
@@ -76,6 +124,14 @@ class TrajectoryCursor {
 RunReportBuilder::RunReportBuilder(const sim::Scenario& sc, const sim::StaticWorld& world, std::string controller,
                                    const Pose3& T_base_lidar, const RunReportConfig& config)
     : config_(config), T_base_lidar_(T_base_lidar) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(config.field_cell) || !positive(config.field_period) || config.horizon_stride < 1 ||
+      config.max_candidates < 1 || config.max_points_per_frame < 1)
+    throw std::invalid_argument(fmt::format(
+        "run report: field_cell ({}) and field_period ({}) must be positive, horizon_stride ({}), "
+        "max_candidates ({}) and max_points_per_frame ({}) at least 1",
+        config.field_cell, config.field_period, config.horizon_stride, config.max_candidates,
+        config.max_points_per_frame));
   const OccupancyGrid& g = world.map();
   nlohmann::json boxes = nlohmann::json::array(), cylinders = nlohmann::json::array();
   for (const auto& b : world.boxes()) boxes.push_back({b.center.x(), b.center.y(), b.size.x(), b.size.y(), b.yaw});
@@ -103,10 +159,14 @@ RunReportBuilder::RunReportBuilder(const sim::Scenario& sc, const sim::StaticWor
                       {"start", {sc.robot.start.x(), sc.robot.start.y(), sc.robot.start.yaw}},
                       {"goal", goal}}},
            {"people", people},
-           {"frames", nlohmann::json::array()}};
+           {"frames", nlohmann::json::array()},
+           {"pipeline", nullptr},
+           {"fields", nlohmann::json::array()},
+           {"paths", nlohmann::json::array()}};
 }
 
-void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double>& clearances) {
+void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double>& clearances,
+                           const PipelineController* pipeline) {
   const sim::GroundTruth& truth = data.truth;
   nlohmann::json people = nlohmann::json::array();
   double min_clearance = std::numeric_limits<double>::infinity();
@@ -148,21 +208,189 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
     std::string xy, labels;
     for (std::size_t i = 0; i < n; i += stride) {
       const auto& [w, label] = kept[i];
-      // Centimetres in int16: +-327 m around the origin, ample for a building.
-      for (double c : {w.x(), w.y()}) {
-        const auto v = static_cast<std::int16_t>(std::clamp(std::lround(c * 100.0), -32767L, 32767L));
-        xy.append(reinterpret_cast<const char*>(&v), 2);
-      }
+      append_hundredths(xy, w.x());
+      append_hundredths(xy, w.y());
       labels += static_cast<char>(std::clamp(label, 0, 255));
     }
     frame["lidar"] = {{"xy", base64(xy)}, {"labels", base64(labels)}};
   }
+  // The cycle stepped on this period's data (the controller has already been stepped), once it
+  // has stepped at all: the first period's frame shows the scene before the first command.
+  if (pipeline && !pipeline->history().empty()) frame["cycle"] = cycle_json(pipeline->history().back(), *pipeline);
   data_["frames"].push_back(std::move(frame));
+}
+
+nlohmann::json RunReportBuilder::cycle_json(const pipeline::CycleDiagnostics& cycle, const PipelineController& controller) {
+  if (data_["pipeline"].is_null()) {
+    const pipeline::PipelineConfig& pc = controller.pipeline().config();
+    // Which label colours the LiDAR points: the diagnostics carry no per-point detection label
+    // yet, so the points keep the simulator's ground truth in every perception mode.
+    data_["pipeline"] = {{"perception", pc.perception},
+                         {"strategy", pc.strategy},
+                         {"lidar_labels", "truth"},
+                         {"infeasible_threshold", pc.potential_field.infeasible_threshold},
+                         {"safety_radius", pc.risk.safety_radius},
+                         {"states", {behavior::to_string(behavior::State::kIdle),
+                                     behavior::to_string(behavior::State::kNavigating),
+                                     behavior::to_string(behavior::State::kAvoiding),
+                                     behavior::to_string(behavior::State::kResuming)}},
+                         {"stages", {"odometry", "perception", "prediction", "avoidance", "planning", "total"}}};
+  }
+  nlohmann::json tracks = nlohmann::json::array();
+  for (const auto& track : cycle.tracks) {
+    nlohmann::json j = track_json(track, cycle.t);
+    if (!j.is_null()) tracks.push_back(std::move(j));
+  }
+  const pipeline::StageTimings& tm = cycle.timings;
+  nlohmann::json timings = nlohmann::json::array();
+  for (double ms : {tm.odometry, tm.perception, tm.prediction, tm.avoidance, tm.planning, tm.total})
+    timings.push_back(std::isfinite(ms) ? nlohmann::json(round_to(ms, 0.01)) : nlohmann::json());
+  nlohmann::json band = nlohmann::json::array();
+  for (const Pose2& p : cycle.band) {
+    if (!finite(p.t) || !std::isfinite(p.yaw)) {
+      ++dropped_non_finite_;
+      continue;
+    }
+    band.push_back({round_to(p.x(), 0.01), round_to(p.y(), 0.01), round_to(p.yaw, 0.01)});
+  }
+  nlohmann::json target;
+  if (cycle.target && finite(cycle.target->t))
+    target = {round_to(cycle.target->x(), 0.01), round_to(cycle.target->y(), 0.01), round_to(cycle.target->yaw, 0.01)};
+  nlohmann::json j{{"state", static_cast<int>(cycle.state)},
+                   {"risk", cycle.risk},
+                   {"ttc", optional_number(cycle.time_to_conflict, 0.01)},
+                   {"target", target},
+                   {"tracks", tracks},
+                   {"band", band},
+                   {"path", path_index(cycle.global_path)},
+                   {"timings", timings}};
+  if (!cycle.stop_reason.empty()) j["stop"] = cycle.stop_reason;
+  if (!cycle.planner_status.empty()) j["planner"] = cycle.planner_status;
+  if (cycle.avoidance) {
+    j["avoidance"] = avoidance_json(*cycle.avoidance, cycle.field_goal);
+    const int field = field_snapshot(cycle.t, controller.pipeline().avoidance_costmap(), controller.pipeline().potential_field());
+    if (field >= 0) j["field"] = field;
+  }
+  return j;
+}
+
+nlohmann::json RunReportBuilder::track_json(const pipeline::TrackDiagnostics& track, Time now) {
+  if (!finite(track.position) || !finite(track.velocity)) {
+    ++dropped_non_finite_;
+    return nullptr;
+  }
+  // The predicted path at every step, the ellipse every horizon_stride steps and at the end.
+  nlohmann::json path = nlohmann::json::array(), ellipses = nlohmann::json::array();
+  for (std::size_t k = 0; k < track.horizon.size(); ++k) {
+    const auto e = ellipse95(track.horizon[k]);
+    if (!e) {
+      ++dropped_non_finite_;
+      continue;
+    }
+    path.push_back((*e)[0]);
+    path.push_back((*e)[1]);
+    if ((k + 1) % static_cast<std::size_t>(config_.horizon_stride) == 0 || k + 1 == track.horizon.size())
+      ellipses.push_back(*e);
+  }
+  nlohmann::json j{{"id", track.id},
+                   {"p", {round_to(track.position.x(), 0.01), round_to(track.position.y(), 0.01)}},
+                   {"v", {round_to(track.velocity.x(), 0.01), round_to(track.velocity.y(), 0.01)}},
+                   {"path", path},
+                   {"ellipses", ellipses}};
+  if (track.conflict) {
+    const prediction::TrackConflict& c = *track.conflict;
+    j["risk"] = c.risk;
+    j["min_distance"] = optional_number(c.min_distance_with_uncertainty, 0.01);
+    j["ttc"] = optional_number(c.time_of_closest_approach - now, 0.01);
+  }
+  return j;
+}
+
+nlohmann::json RunReportBuilder::avoidance_json(const planning::AvoidanceChoice& choice, const Eigen::Vector2d& field_goal) {
+  // The best max_candidates by Q (x* is the best, so it is always kept, first), as int16
+  // triples: x, y in cm and Q in hundredths.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < choice.candidates.size(); ++i) {
+    const auto& c = choice.candidates[i];
+    if (finite(c.position) && std::isfinite(c.score))
+      order.push_back(i);
+    else
+      ++dropped_non_finite_;
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return choice.candidates[a].score > choice.candidates[b].score; });
+  order.resize(std::min(order.size(), static_cast<std::size_t>(config_.max_candidates)));
+  std::string bytes;
+  for (std::size_t i : order) {
+    const auto& c = choice.candidates[i];
+    append_hundredths(bytes, c.position.x());
+    append_hundredths(bytes, c.position.y());
+    append_hundredths(bytes, c.score);
+  }
+  const bool best_kept = choice.best >= 0 && !order.empty() && order.front() == static_cast<std::size_t>(choice.best);
+  nlohmann::json j{{"outcome", planning::to_string(choice.outcome)},
+                   {"message", choice.message},
+                   {"candidates", base64(bytes)},
+                   {"count", choice.candidates.size()},
+                   {"best", best_kept ? 0 : -1},
+                   {"path", polyline_cm(choice.path, dropped_non_finite_)}};
+  if (finite(choice.point)) j["point"] = {round_to(choice.point.x(), 0.01), round_to(choice.point.y(), 0.01)};
+  if (finite(field_goal)) j["goal"] = {round_to(field_goal.x(), 0.01), round_to(field_goal.y(), 0.01)};
+  return j;
+}
+
+int RunReportBuilder::field_snapshot(Time t, const planning::LocalCostmap& costmap, const planning::PotentialField& field) {
+  if (last_field_ >= 0 && last_field_time_ && t >= *last_field_time_ && t - *last_field_time_ < config_.field_period)
+    return last_field_;
+  const OccupancyGrid& grid = costmap.grid();
+  const int w = field.width(), h = field.height();
+  if (w <= 0 || h <= 0 || grid.width != w || grid.height != h || !(grid.resolution > 0.0)) return -1;
+  // Each output cell averages the feasible values of its block; a block mostly infeasible is
+  // infeasible (255). U in [0, threshold] maps to 0..254.
+  const int k = std::max(1, static_cast<int>(std::lround(config_.field_cell / grid.resolution)));
+  const int W = (w + k - 1) / k, H = (h + k - 1) / k;
+  const double threshold = field.config().infeasible_threshold;
+  std::string cells(static_cast<std::size_t>(W) * H, '\0');
+  for (int R = 0; R < H; ++R)
+    for (int C = 0; C < W; ++C) {
+      double sum = 0.0;
+      int feasible = 0, total = 0;
+      for (int row = R * k; row < std::min(h, (R + 1) * k); ++row)
+        for (int col = C * k; col < std::min(w, (C + 1) * k); ++col) {
+          const double u = field.at(col, row);
+          ++total;
+          if (std::isfinite(u) && u <= threshold) {
+            sum += u;
+            ++feasible;
+          }
+        }
+      const int q = 2 * feasible <= total ? 255 : static_cast<int>(std::lround(254.0 * std::clamp(sum / feasible / threshold, 0.0, 1.0)));
+      cells[static_cast<std::size_t>(R) * W + C] = static_cast<char>(q);
+    }
+  data_["fields"].push_back({{"t", round_to(t, 1e-4)},
+                             {"origin", {round_to(grid.origin.x(), 0.001), round_to(grid.origin.y(), 0.001)}},
+                             {"cell", k * grid.resolution},
+                             {"width", W},
+                             {"height", H},
+                             {"u", base64(cells)}});
+  last_field_time_ = t;
+  last_field_ = static_cast<int>(data_["fields"].size()) - 1;
+  return last_field_;
+}
+
+int RunReportBuilder::path_index(const std::vector<Eigen::Vector2d>& path) {
+  if (path.empty()) return -1;
+  if (last_path_index_ >= 0 && path == last_path_) return last_path_index_;
+  data_["paths"].push_back(polyline_cm(path, dropped_non_finite_));
+  last_path_ = path;
+  last_path_index_ = static_cast<int>(data_["paths"].size()) - 1;
+  return last_path_index_;
 }
 
 void RunReportBuilder::write(const std::filesystem::path& path, const nlohmann::json& summary) const {
   nlohmann::json all = data_;
   all["summary"] = summary;
+  all["dropped_non_finite"] = dropped_non_finite_;
   // Inside <script>, "</" would end the element; JSON allows escaping the slash.
   std::string json = all.dump();
   for (std::size_t pos = 0; (pos = json.find("</", pos)) != std::string::npos; pos += 3) json.replace(pos, 2, "<\\/");
