@@ -16,6 +16,8 @@ const ClusterConfig& checked(const ClusterConfig& c) {
     throw std::invalid_argument("clustering: need 0 <= min_cluster_size <= max_cluster_size");
   if (!(c.min_extent >= 0.0 && c.max_extent >= c.min_extent))
     throw std::invalid_argument("clustering: need 0 <= min_extent <= max_extent");
+  if (!(c.visible_side_depth >= 0.0 && c.visible_side_depth <= 1.0))
+    throw std::invalid_argument("clustering.visible_side_depth must be in [0, 1] m");
   return c;
 }
 
@@ -110,6 +112,7 @@ std::vector<Cluster> Clusterer::cluster(const VoxelHits& hits, const PosedCloud&
   const auto groups = merge(grow(hits), hits, voxel_size);
   std::vector<Cluster> clusters(groups.size());
   std::vector<std::int32_t> cluster_of(hits.voxels.size(), -1);
+  std::vector<Eigen::Vector3f> origin_sum(groups.size(), Eigen::Vector3f::Zero());
   for (std::size_t c = 0; c < groups.size(); ++c)
     for (std::int32_t v : groups[c]) {
       cluster_of[v] = static_cast<std::int32_t>(c);
@@ -122,9 +125,20 @@ std::vector<Cluster> Clusterer::cluster(const VoxelHits& hits, const PosedCloud&
     c.points.push_back(static_cast<std::int32_t>(i));
     c.box.extend(cloud.points[i]);
     c.centroid += cloud.points[i];
+    origin_sum[cluster_of[v]] += cloud.origins[i];
   }
-  for (Cluster& c : clusters)
-    if (!c.points.empty()) c.centroid /= static_cast<float>(c.points.size());
+  const float depth = static_cast<float>(config_.visible_side_depth);
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    if (c.points.empty()) continue;
+    const float n = static_cast<float>(c.points.size());
+    c.centroid /= n;
+    c.center = c.centroid;
+    const Eigen::Vector2f sight = c.centroid.head<2>() - origin_sum[k].head<2>() / n;
+    const float distance = sight.norm();
+    // Directly above or below the sensor there is no side facing it to correct for.
+    if (distance > depth) c.center.head<2>() += (depth / distance) * sight;
+  }
   return clusters;
 }
 

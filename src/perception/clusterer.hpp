@@ -25,6 +25,7 @@ struct ClusterConfig {
   int max_cluster_size = 2500;          ///< points
   double min_extent = 0.25;             ///< m, box diagonal
   double max_extent = 2.5;              ///< m, box diagonal
+  double visible_side_depth = 0.1;      ///< m, see visit()
 
   template <class V>
   void visit(V& v) {
@@ -35,6 +36,11 @@ struct ClusterConfig {
     v("max_cluster_size", max_cluster_size, "most points of a kept cluster");
     v("min_extent", min_extent, "smallest bounding-box diagonal of a kept cluster, m");
     v("max_extent", max_extent, "largest bounding-box diagonal of a kept cluster, m");
+    v("visible_side_depth", visible_side_depth,
+      "how far the centre of an object lies behind the mean of its points, along the line of "
+      "sight on the ground: the LiDAR sees only the side facing it (a round body of radius r "
+      "seen by parallel rays: pi r / 4; a person's 0.17 m torso 0.13 m, head and legs less; "
+      "0.09-0.12 m measured on simulated people), m");
   }
 };
 
@@ -43,6 +49,11 @@ struct Cluster {
   std::vector<std::int32_t> points;  ///< indices into the cloud, ascending
   BoundingBox box;                   ///< of the points, world frame
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< mean of the points (equation 4's p-bar)
+  /// The object's centre: the centroid moved `visible_side_depth` away from the mean sensor
+  /// origin of its points on the ground plane (z stays the centroid's). The centroid of a
+  /// partial view swings by twice that depth as the robot walks past a person and the visible
+  /// side turns, which a tracker would read as motion; the centre does not.
+  Eigen::Vector3f center = Eigen::Vector3f::Zero();
 };
 
 class Clusterer {

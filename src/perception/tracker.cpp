@@ -32,7 +32,7 @@ TrackerStatus Tracker::update(Time t, const std::vector<Cluster>& clusters) {
 
   std::vector<int> valid;  // clusters with a usable centroid
   for (int c = 0; c < static_cast<int>(clusters.size()); ++c) {
-    if (clusters[c].centroid.allFinite())
+    if (clusters[c].centroid.allFinite() && clusters[c].center.allFinite())
       valid.push_back(c);
     else
       ++rejected_clusters_;
@@ -43,10 +43,10 @@ TrackerStatus Tracker::update(Time t, const std::vector<Cluster>& clusters) {
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     const Track& track = tracks_[k];
     const Eigen::Vector2d p = track.filter.predict(t).mean;
-    const Eigen::Vector3d predicted(p.x(), p.y(), track.centroid.z());
+    const Eigen::Vector3d predicted(p.x(), p.y(), track.center.z());
     for (std::size_t j = 0; j < valid.size(); ++j)
       cost(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) =
-          (clusters[valid[j]].centroid.cast<double>() - predicted).norm();
+          (clusters[valid[j]].center.cast<double>() - predicted).norm();
   }
   const std::vector<int> match = assign_min_cost(cost, config_.gate);
 
@@ -60,8 +60,9 @@ TrackerStatus Tracker::update(Time t, const std::vector<Cluster>& clusters) {
     }
     used[match[k]] = 1;
     const Cluster& c = clusters[valid[match[k]]];
-    track.filter.update(t, c.centroid.head<2>().cast<double>(), R_);
+    track.filter.update(t, c.center.head<2>().cast<double>(), R_);
     track.centroid = c.centroid;
+    track.center = c.center;
     track.box = c.box;
     ++track.hits;
     track.misses = 0;
@@ -74,8 +75,8 @@ TrackerStatus Tracker::update(Time t, const std::vector<Cluster>& clusters) {
   for (std::size_t j = 0; j < valid.size(); ++j) {
     if (used[j]) continue;
     const Cluster& c = clusters[valid[j]];
-    Track track{next_id_++, c.centroid, c.box,
-                ConstantVelocityEkf(config_.motion, t, c.centroid.head<2>().cast<double>(), R_)};
+    Track track{next_id_++, c.centroid, c.center, c.box,
+                ConstantVelocityEkf(config_.motion, t, c.center.head<2>().cast<double>(), R_)};
     track.hits = 1;
     track.confirmed = config_.hits_to_confirm <= 1;
     track.first_seen = track.last_seen = t;

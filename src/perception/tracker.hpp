@@ -26,8 +26,11 @@ struct TrackerConfig {
   double gate = 1.0;              ///< m (Dynablox's max_tracking_distance)
   int hits_to_confirm = 3;        ///< frames
   int misses_to_delete = 5;       ///< consecutive frames
-  double centroid_noise = 0.08;   ///< m
-  ConstantVelocityConfig motion;  ///< the per-track filter
+  double centroid_noise = 0.05;   ///< m
+  /// The per-track filter. Its acceleration noise is three times the predictor's: a track must
+  /// follow a person who swerves around the robot within a few frames, while the predictor's
+  /// filter models how far a person strays over seconds (docs/perception.md has the search).
+  ConstantVelocityConfig motion{.process_noise = 0.1};
 
   template <class V>
   void visit(V& v) {
@@ -37,8 +40,8 @@ struct TrackerConfig {
     v("hits_to_confirm", hits_to_confirm, "frames with a cluster before a track is confirmed");
     v("misses_to_delete", misses_to_delete, "consecutive frames without a cluster that delete a track");
     v("centroid_noise", centroid_noise,
-      "standard deviation of a cluster centroid on each ground axis (partial views of a person "
-      "move it), m");
+      "standard deviation of a cluster centre on each ground axis (partial views of a person "
+      "move it; 0.02-0.03 m measured with true poses), m");
     v("motion", motion, "the constant-velocity EKF of each track");
   }
 };
@@ -49,6 +52,7 @@ void validate(const TrackerConfig& config);
 struct Track {
   int id = 0;                                          ///< stable, from 1, never reused
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< of the last cluster, world, m
+  Eigen::Vector3f center = Eigen::Vector3f::Zero();    ///< of the last cluster (what is tracked), m
   BoundingBox box;                                     ///< of the last cluster, world
   ConstantVelocityEkf filter;                          ///< ground-plane position and velocity
   int hits = 0;                                        ///< frames with a cluster

@@ -213,5 +213,45 @@ TEST(Clusterer, DefaultFiltersKeepPersonSizedClusters) {
   EXPECT_FALSE(clusterer.keep(cs[0]));
 }
 
+
+// The LiDAR sees the near half of a round body: the centroid of those points lies in front of
+// the body's axis, on the sensor's side, by about pi r / 4. The centre is moved back by
+// visible_side_depth along the line of sight, whichever side the sensor looks from, so a
+// tracker does not read the robot walking past a person as the person moving.
+TEST(Clusterer, CentreOfAPartialViewIsBehindTheCentroidAwayFromTheSensor) {
+  const Eigen::Vector2f axis(3.0f, 1.0f);
+  const float radius = 0.127f;  // pi r / 4 = 0.1 m, the default visible_side_depth
+  for (const Eigen::Vector2f& sensor : {Eigen::Vector2f(0.f, 0.f), Eigen::Vector2f(6.f, 2.f), Eigen::Vector2f(3.f, 5.f)}) {
+    const Eigen::Vector2f toward = (sensor - axis).normalized(), across(-toward.y(), toward.x());
+    VoxelHits hits;
+    PosedCloud cloud;
+    // Parallel rays, evenly across the body, each at three heights: the near surface.
+    for (int k = -20; k <= 20; ++k) {
+      const float s = radius * static_cast<float>(k) / 20.5f;
+      const Eigen::Vector2f p = axis + s * across + std::sqrt(radius * radius - s * s) * toward;
+      for (float z : {0.9f, 1.0f, 1.1f}) {
+        const Eigen::Vector3f point(p.x(), p.y(), z);
+        const VoxelIndex v = voxel_index_of(point, 1.f / kVoxel);
+        auto it = std::find(hits.voxels.begin(), hits.voxels.end(), v);
+        if (it == hits.voxels.end()) {
+          hits.voxels.push_back(v);
+          hits.ever_free.push_back(1);
+          it = hits.voxels.end() - 1;
+        }
+        hits.point_voxel.push_back(static_cast<std::int32_t>(it - hits.voxels.begin()));
+        cloud.points.push_back(point);
+        cloud.origins.emplace_back(sensor.x(), sensor.y(), 0.4f);
+      }
+    }
+    Clusterer clusterer(unfiltered());
+    const auto clusters = clusterer.cluster(hits, cloud, kVoxel);
+    ASSERT_EQ(clusters.size(), 1u);
+    const Cluster& c = clusters[0];
+    EXPECT_GT((c.centroid.head<2>() - axis).dot(toward), 0.08f) << "the centroid lies on the sensor's side";
+    EXPECT_LT((c.center.head<2>() - axis).norm(), 0.01f) << "sensor at " << sensor.transpose();
+    EXPECT_FLOAT_EQ(c.center.z(), c.centroid.z());
+  }
+}
+
 }  // namespace
 }  // namespace stepaside::perception
