@@ -18,7 +18,7 @@
 
 namespace stepaside::eval {
 
-std::vector<std::string> controller_names() { return {"passive", "waypoints", "proactive", "conventional"}; }
+std::vector<std::string> controller_names() { return {"passive", "waypoints", "proactive", "conventional", "orca"}; }
 
 std::unique_ptr<sim::Controller> make_controller(const std::string& name, const sim::Scenario& scenario,
                                                  const pipeline::PipelineConfig& pipeline) {
@@ -31,7 +31,7 @@ std::unique_ptr<sim::Controller> make_controller(const std::string& name, const 
                                               scenario.file.string()));
     return std::make_unique<sim::WaypointsController>(path, scenario.robot.loop_path, scenario.waypoints);
   }
-  if (name == "proactive" || name == "conventional") {
+  if (name == "proactive" || name == "conventional" || name == "orca") {
     pipeline::PipelineConfig config = pipeline;
     config.strategy = name;
     return std::make_unique<PipelineController>(name, config, scenario);
