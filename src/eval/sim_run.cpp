@@ -133,7 +133,8 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   while (!sim.done()) {
     const sim::SensorData& data = sim.advance(cmd);
     cmd = controller->step(data);
-    if (options.report) report.add(data, sim.person_clearances());
+    if (options.report)
+      report.add(data, sim.person_clearances(), dynamic_cast<const PipelineController*>(controller.get()));
     traces.run.push_back(trace_sample(data.truth, sim.person_clearances()));
     if (options.on_period) options.on_period(sim, data);
     if (recorder) {
