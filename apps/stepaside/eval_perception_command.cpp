@@ -49,6 +49,9 @@ void run_eval_perception(const EvalPerceptionArgs& args) {
   for (const auto& [key, value] : r.summary.items()) fmt::print("  {:<26} {}\n", key, figure(r.summary, key.c_str()));
   fmt::print("  points tp/fp/fn {}; confirmed tracks {}, false {}\n", r.details["points"].dump(),
              r.details["confirmed_tracks"].dump(), r.details["false_tracks"].dump());
+  fmt::print("  velocity rmse over {} walking pairs (above); over all {} pairs {}\n",
+             r.details["velocity_pairs_walking"].dump(), r.details["velocity_pairs_all"].dump(),
+             figure(r.details, "velocity_rmse_all_mps"));
   fmt::print("summary: {}\nreport: {}\n", r.summary_path.string(), r.report_path.string());
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <deque>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -50,8 +51,10 @@ struct PersonScore {
   int id_switches = 0;
   double first_moving_in_view = std::numeric_limits<double>::quiet_NaN();
   double first_paired = std::numeric_limits<double>::quiet_NaN();
-  int frames_moving_in_view = 0, frames_paired = 0;
+  int frames_moving_in_view = 0, frames_paired = 0, frames_walking_paired = 0;
   double velocity_sq_sum = 0.0, worst_velocity_error = 0.0, worst_velocity_error_t = 0.0;
+  double walking_velocity_sq_sum = 0.0;
+  std::deque<std::pair<double, Eigen::Vector2d>> velocities;  ///< true, over the steady window
 };
 
 struct TrackScore {
@@ -108,9 +111,14 @@ class Scorer {
     for (std::size_t a = 0; a < in_view.size(); ++a)
       for (std::size_t b = 0; b < seen.size(); ++b)
         cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
-            (seen[b]->centroid.head<2>().cast<double>() - in_view[a]->position).norm();
+            (seen[b]->center.head<2>().cast<double>() - in_view[a]->position).norm();
     const std::vector<int> pair = perception::assign_min_cost(cost, c_.match_distance);
     std::vector<char> track_paired(seen.size(), 0);
+    for (const PersonInFrame& p : people) {
+      auto& history = persons_[p.id].velocities;
+      history.emplace_back(t, p.velocity);
+      while (history.size() > 1 && history[1].first <= t - c_.steady_window) history.pop_front();
+    }
     for (std::size_t a = 0; a < in_view.size(); ++a) {
       const PersonInFrame& p = *in_view[a];
       PersonScore& s = persons_[p.id];
@@ -125,8 +133,13 @@ class Scorer {
       if (s.last_track != 0 && s.last_track != tr.id) ++s.id_switches;
       s.last_track = tr.id;
       const double e2 = (tr.velocity() - p.velocity).squaredNorm();
-      velocity_sq_.push_back(e2);
+      velocity_sq_all_.push_back(e2);
       s.velocity_sq_sum += e2;
+      if (walking_steadily(p, s)) {
+        velocity_sq_.push_back(e2);
+        s.walking_velocity_sq_sum += e2;
+        ++s.frames_walking_paired;
+      }
       if (e2 > s.worst_velocity_error * s.worst_velocity_error) {
         s.worst_velocity_error = std::sqrt(e2);
         s.worst_velocity_error_t = t;
@@ -140,6 +153,22 @@ class Scorer {
   }
 
   void add_time(double ms) { ms_.push_back(ms); }
+
+  /// Whether the person walks at a walking speed and has for the whole steady window (the
+  /// history must reach back that far: a person who just appeared is not yet known to).
+  bool walking_steadily(const PersonInFrame& p, const PersonScore& s) const {
+    const double speed = p.velocity.norm();
+    if (!(speed >= c_.walking_speed_min && speed <= c_.walking_speed_max)) return false;
+    const auto& [then, v_then] = s.velocities.front();
+    return then <= s.velocities.back().first - c_.steady_window + 1e-6 &&
+           (p.velocity - v_then).norm() <= c_.steady_velocity_change;
+  }
+
+  static double rms(const std::vector<double>& squares) {
+    double sum = 0.0;
+    for (double v : squares) sum += v;
+    return squares.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(squares.size()));
+  }
 
   nlohmann::json summary() const {
     const double tp = static_cast<double>(tp_), fp = static_cast<double>(fp_), fn = static_cast<double>(fn_);
@@ -155,8 +184,6 @@ class Scorer {
       latency = std::isnan(latency) ? l : std::max(latency, l);
     }
     for (const auto& [id, ts] : tracks_) false_tracks += 2 * ts.frames_paired < ts.frames_seen;
-    double sum = 0.0;
-    for (double v : velocity_sq_) sum += v;
     const double minutes = frames_ > 0 ? (t_last_ - t_first_ + 0.1) / 60.0 : 0.0;
     return {{"precision", number_or_null(tp + fp > 0 ? tp / (tp + fp) : std::nan(""))},
             {"recall", number_or_null(tp + fn > 0 ? tp / (tp + fn) : std::nan(""))},
@@ -164,8 +191,7 @@ class Scorer {
             {"detection_rate", number_or_null(in_view > 0 ? static_cast<double>(paired) / in_view : std::nan(""))},
             {"false_tracks_per_min", number_or_null(minutes > 0 ? false_tracks / minutes : std::nan(""))},
             {"id_switches", switches},
-            {"velocity_rmse_mps",
-             number_or_null(velocity_sq_.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(velocity_sq_.size())))},
+            {"velocity_rmse_mps", number_or_null(rms(velocity_sq_))},
             {"first_detection_latency_s", number_or_null(latency)},
             {"ms_per_frame_median", number_or_null(quantile(ms_, 0.5))},
             {"ms_per_frame_p99", number_or_null(quantile(ms_, 0.99))}};
@@ -180,13 +206,18 @@ class Scorer {
                         {"id_switches", s.id_switches},
                         {"first_moving_in_view_s", number_or_null(s.first_moving_in_view)},
                         {"first_paired_s", number_or_null(s.first_paired)},
-                        {"velocity_rmse_mps", number_or_null(s.frames_paired > 0 ? std::sqrt(s.velocity_sq_sum / s.frames_paired) : std::nan(""))},
+                        {"frames_walking_paired", s.frames_walking_paired},
+                        {"velocity_rmse_mps", number_or_null(s.frames_walking_paired > 0 ? std::sqrt(s.walking_velocity_sq_sum / s.frames_walking_paired) : std::nan(""))},
+                        {"velocity_rmse_all_mps", number_or_null(s.frames_paired > 0 ? std::sqrt(s.velocity_sq_sum / s.frames_paired) : std::nan(""))},
                         {"worst_velocity_error_mps", s.worst_velocity_error},
                         {"worst_velocity_error_at_s", s.worst_velocity_error_t}});
     int false_tracks = 0;
     for (const auto& [id, ts] : tracks_) false_tracks += 2 * ts.frames_paired < ts.frames_seen;
     return {{"frames_scored", frames_},
             {"points", {{"tp", tp_}, {"fp", fp_}, {"fn", fn_}}},
+            {"velocity_pairs_walking", velocity_sq_.size()},
+            {"velocity_pairs_all", velocity_sq_all_.size()},
+            {"velocity_rmse_all_mps", number_or_null(rms(velocity_sq_all_))},
             {"confirmed_tracks", tracks_.size()},
             {"false_tracks", false_tracks},
             {"people", people}};
@@ -199,7 +230,7 @@ class Scorer {
   double t_first_ = std::numeric_limits<double>::infinity(), t_last_ = -std::numeric_limits<double>::infinity();
   std::map<int, PersonScore> persons_;
   std::map<int, TrackScore> tracks_;
-  std::vector<double> velocity_sq_, ms_;
+  std::vector<double> velocity_sq_, velocity_sq_all_, ms_;  ///< squared errors: walking, all
 };
 
 }  // namespace

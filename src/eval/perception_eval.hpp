@@ -12,7 +12,11 @@
 //   are paired with the confirmed tracks seen this frame by a gated assignment on ground-plane
 //   distance (`match_distance`). detection_rate = paired / in view; a confirmed track that is
 //   paired in fewer than half of the frames it is seen in is a false track; id_switches counts
-//   the changes of track id paired with a person; velocity_rmse_mps is over the pairs;
+//   the changes of track id paired with a person; velocity_rmse_mps is over the pairs of
+//   people walking steadily at a walking speed (the "people walking at 1-1.5 m/s":
+//   true speed in [walking_speed_min, walking_speed_max] and true velocity within
+//   `steady_velocity_change` of what it was `steady_window` ago, so a person pushed aside by a
+//   robot walking into them is not "walking"); details.velocity_rmse_all_mps is over every pair;
 //   first_detection_latency_s is, worst over people, the time from the first frame a person is
 //   moving in view to their first pairing;
 // - timing: CPU time of the perception step per frame (thread CPU clock: the figure does not
@@ -35,6 +39,10 @@ struct PerceptionEvalConfig {
   double moving_speed = 0.2;     ///< m/s
   int min_points_in_view = 25;   ///< points
   double match_distance = 0.75;  ///< m
+  double walking_speed_min = 1.0;       ///< m/s
+  double walking_speed_max = 1.5;       ///< m/s
+  double steady_window = 0.5;           ///< s
+  double steady_velocity_change = 0.5;  ///< m/s
   double min_range = 0.5;        ///< m
   double max_range = 20.0;       ///< m
   int snapshots = 8;             ///< in the report
@@ -45,6 +53,12 @@ struct PerceptionEvalConfig {
     v("moving_speed", moving_speed, "a person faster than this is moving (their points are dynamic), m/s");
     v("min_points_in_view", min_points_in_view, "points in range for a person to count as in view");
     v("match_distance", match_distance, "largest track-person distance on the ground that pairs them, m");
+    v("walking_speed_min", walking_speed_min, "velocity_rmse_mps scores people at least this fast, m/s");
+    v("walking_speed_max", walking_speed_max, "and at most this fast, m/s");
+    v("steady_window", steady_window,
+      "and whose velocity changed by at most steady_velocity_change over this long before the frame, s");
+    v("steady_velocity_change", steady_velocity_change,
+      "largest change of a walking person's true velocity (vector) over steady_window, m/s");
     v("min_range", min_range, "scored points are at least this far from the sensor, m");
     v("max_range", max_range, "and at most this far, m");
     v("snapshots", snapshots, "frames drawn in report.html");

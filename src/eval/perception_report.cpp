@@ -110,7 +110,7 @@ void PerceptionReport::write(const std::filesystem::path& path, const nlohmann::
             "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#0a0\" stroke-width=\"2\"/>",
             X(tr.box.min.x()), Y(tr.box.max.y()), (tr.box.max.x() - tr.box.min.x()) * scale,
             (tr.box.max.y() - tr.box.min.y()) * scale);
-        const Eigen::Vector2d c = tr.centroid.head<2>().cast<double>(), v = tr.velocity();
+        const Eigen::Vector2d c = tr.center.head<2>().cast<double>(), v = tr.velocity();
         page += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#0a0\" stroke-width=\"2\"/>",
                             X(c.x()), Y(c.y()), X(c.x() + v.x()), Y(c.y() + v.y()));
         page += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"12\" fill=\"#060\">#{} {:.2f} m/s</text>",
