@@ -57,7 +57,8 @@ TEST(Messages, LivoxCustomMsgOffsetTimesBecomePerPointTime) {
   CustomMsgOut out;
   to_dds(f, "livox_frame", out);
   EXPECT_EQ(out.message.timebase, 12500000000ull);
-  EXPECT_EQ(out.message.points._buffer[4].offset_time, 40000000u);
+  // dt is a float: 0.04f is 39999999.1 ns.
+  EXPECT_NEAR(out.message.points._buffer[4].offset_time, 40000000u, 1u);
   std::size_t dropped = 0;
   const PointFrame back = livox_to_frame(out.message, &dropped);
   EXPECT_EQ(dropped, 1u);

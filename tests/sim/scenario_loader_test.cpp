@@ -18,13 +18,20 @@ const fs::path kScenarios = fs::path(STEPASIDE_SOURCE_DIR) / "scenarios";
 
 TEST(ScenarioLoader, EveryShippedScenarioLoads) {
   int count = 0;
+  const bool have_shared = fs::exists(fs::path(STEPASIDE_SHARED_DIR) / "data" / "pedestrians");
   for (const auto& entry : fs::directory_iterator(kScenarios)) {
-    if (entry.path().extension() != ".yaml") continue;
+    // suite.yaml lists scenarios (eval::Suite); crowd_replay replays ../shared's recordings.
+    if (entry.path().extension() != ".yaml" || entry.path().filename() == "suite.yaml") continue;
+    const bool replays_shared = entry.path().filename() == "crowd_replay.yaml";
+    if (replays_shared && !have_shared) continue;
     SCOPED_TRACE(entry.path().string());
     const Scenario sc = load_scenario(entry.path());
     EXPECT_FALSE(sc.name.empty());
     EXPECT_GT(sc.duration, 0.0);
-    EXPECT_FALSE(sc.world.map.empty()) << "every shipped scenario has a map";
+    // The replayed sidewalk is open ground; every other scenario is indoors on a map.
+    if (!replays_shared) {
+      EXPECT_FALSE(sc.world.map.empty()) << "every indoor scenario has a map";
+    }
     ++count;
   }
   EXPECT_GE(count, 7);
