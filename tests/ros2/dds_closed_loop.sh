@@ -16,7 +16,9 @@ node_pid=$!
 stop_node() { kill -INT "$node_pid" 2>/dev/null || true; wait "$node_pid" 2>/dev/null || true; }
 trap stop_node EXIT
 
-"$bin" sim "$src/tests/ros2/corridor_dds.yaml" --dds --publish-odometry --stop-at-goal --domain "$domain" \
+# Lockstep: the simulator waits for each command, so a loaded CI machine slows the run instead
+# of letting the simulated robot outrun its controller.
+"$bin" sim "$src/tests/ros2/corridor_dds.yaml" --dds --lockstep --publish-odometry --stop-at-goal --domain "$domain" \
   --out "$out" 2>&1 | tee "$out/sim.log"
 stop_node
 trap - EXIT
