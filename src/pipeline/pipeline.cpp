@@ -205,14 +205,6 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   else
     global_path_.clear();
 
-  std::vector<planning::PredictedPerson> people;
-  for (prediction::TrackId id : ids) {
-    planning::PredictedPerson person;
-    if (auto now = predictor_.predict(id, std::max(t, predictor_.find(id)->time()))) person.samples.push_back(*now);
-    for (const auto& s : predictor_.predict_horizon(id, std::max(t, predictor_.find(id)->time())))
-      person.samples.push_back(s);
-    people.push_back(std::move(person));
-  }
   static_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), {});
 
   planning::TebRequest request;
@@ -246,6 +238,15 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
     request.path = local_path_;
   }
   if (config_.strategy == "orca") return orca_motion(t, request, ids);
+  // The TEB keeps clear of each person along their predicted path, at the band's own times.
+  std::vector<planning::PredictedPerson> people;
+  for (prediction::TrackId id : ids) {
+    planning::PredictedPerson person;
+    if (auto now = predictor_.predict(id, std::max(t, predictor_.find(id)->time()))) person.samples.push_back(*now);
+    for (const auto& s : predictor_.predict_horizon(id, std::max(t, predictor_.find(id)->time())))
+      person.samples.push_back(s);
+    people.push_back(std::move(person));
+  }
   request.people = people;
   const planning::TebResult result = teb_.plan(request);
   diagnostics_.planner_status = std::string(planning::to_string(result.status));
