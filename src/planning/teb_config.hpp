@@ -93,8 +93,10 @@ struct TebConfig {
   /// is limited to what the acceleration limits allow in that time.
   double control_period = 0.1;
   /// The goal counts as reached within these (TEB 0.2 m / 0.2 rad; a Go1 stops precisely).
-  double xy_goal_tolerance = 0.1;
-  double yaw_goal_tolerance = 0.1;
+  /// Half of what regaining the remembered pose needs (0.1 m and 5 deg, issue 7), so that the
+  /// base's lag when it stops does not carry it back outside.
+  double xy_goal_tolerance = 0.05;
+  double yaw_goal_tolerance = 0.045;
 
   // Robustness.
   /// Also optimise bands passing the nearest obstacle or person on its other side when the band
