@@ -171,11 +171,17 @@ void TebBand::fit_time_steps(const Command& velocity) {
 
 void TebBand::prune(const Pose2& start, const Pose2& goal) {
   // The pose nearest the robot among the first few: everything before it has been passed.
+  // Nearest in time at the limits, heading included: TEB compares positions only, and then a
+  // turn on the spot (every pose at one position) is never pruned; a lagged base that has
+  // turned past the band's first poses is sent turning back to them, and the differential
+  // band rocks in place (the V-turn oscillation of reference 1.3, #338).
   const int look = std::min<int>(kPruneLookahead, size() - 1);
+  const double v = std::max(config_.max_vel_x, 1e-6), w = std::max(config_.max_vel_theta, 1e-6);
   int nearest = 0;
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < look; ++i) {
-    const double d = std::hypot(poses_[i][0] - start.x(), poses_[i][1] - start.y());
+    const double d = std::max(std::hypot(poses_[i][0] - start.x(), poses_[i][1] - start.y()) / v,
+                              std::abs(wrap_angle(poses_[i][2] - start.yaw)) / w);
     if (d < best) {
       best = d;
       nearest = i;
@@ -240,6 +246,11 @@ bool TebBand::solve(const Command& velocity, const TebScene& scene, double obsta
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<teb::TimeTerm, 1, 1>(new teb::TimeTerm{teb::scale(c.weight_optimaltime)}),
         nullptr, &log_dts[i]);
+    if (model_ == teb::Kinematics::kOmnidirectional && c.weight_turning > 0.0) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<teb::TurningTerm, 1, 3, 3, 1>(
+                                   new teb::TurningTerm{teb::scale(c.weight_turning)}),
+                               nullptr, p1, p2, &log_dts[i]);
+    }
     if (model_ == teb::Kinematics::kDifferential) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<teb::DifferentialKinematicsTerm, 2, 3, 3>(
                                    new teb::DifferentialKinematicsTerm{teb::scale(c.weight_kinematics_nh),
@@ -276,6 +287,7 @@ bool TebBand::solve(const Command& velocity, const TebScene& scene, double obsta
     t += dts_[i - 1];
     const Eigen::Vector2d p(poses_[i][0], poses_[i][1]);
     for (const PredictedPerson& person : scene.people) {
+      if (!predicted_until(person, t, c.person_prediction_extension)) continue;
       const perception::PositionPrediction at = predicted_at(person, t);
       if ((p - at.mean).norm() > c.person_cutoff_dist) continue;
       auto* term = new teb::PersonTerm;

@@ -64,6 +64,9 @@ struct TebConfig {
   /// Pose-person pairs farther apart than this when the problem is built get no term (they
   /// cannot come into range within one outer iteration's few steps).
   double person_cutoff_dist = 4.0;
+  /// Seconds past the end of a moving person's prediction that its last velocity is still
+  /// trusted; band poses later than that keep no distance from the person (predicted_until()).
+  double person_prediction_extension = 0.0;
 
   // Global path.
   /// Via-points every this many metres along the given path (TEB global_plan_viapoint_sep,
@@ -80,6 +83,9 @@ struct TebConfig {
   double weight_kinematics_nh = 1000.0;
   double weight_kinematics_forward_drive = 1.0;
   double weight_optimaltime = 1.0;
+  /// Omnidirectional model only (not in TEB): the squared yaw rate's cost (teb_terms.hpp
+  /// TurningTerm), which keeps headings from drifting where no bound holds them.
+  double weight_turning = 1.0;
   double weight_obstacle = 50.0;
   double weight_inflation = 0.1;
   double weight_dynamic_obstacle = 50.0;
@@ -148,6 +154,8 @@ struct TebConfig {
     v("person_inflation_dist", person_inflation_dist, "distance below which people cost a little, m");
     v("person_uncertainty_sigmas", person_uncertainty_sigmas, "standard deviations a prediction widens a person");
     v("person_cutoff_dist", person_cutoff_dist, "pose-person distance beyond which no term is added, m");
+    v("person_prediction_extension", person_prediction_extension,
+      "time past a moving person's last predicted sample that the band still avoids them, s");
     v("viapoint_separation", viapoint_separation, "via-point spacing along the global path, m");
     v("weight_max_vel_x", weight_max_vel_x, "weight of the vx limit");
     v("weight_max_vel_y", weight_max_vel_y, "weight of the vy limit");
@@ -159,6 +167,7 @@ struct TebConfig {
     v("weight_kinematics_forward_drive", weight_kinematics_forward_drive,
       "weight of the backward-motion penalty (differential)");
     v("weight_optimaltime", weight_optimaltime, "weight of the total time");
+    v("weight_turning", weight_turning, "weight of the squared yaw rate (omnidirectional model)");
     v("weight_obstacle", weight_obstacle, "weight of the min_obstacle_dist hinge");
     v("weight_inflation", weight_inflation, "weight of the inflation_dist hinge");
     v("weight_dynamic_obstacle", weight_dynamic_obstacle, "weight of the min_person_dist hinge");

@@ -17,6 +17,10 @@ bool usable(const PredictedPerson& person) {
   return true;
 }
 
+bool predicted_until(const PredictedPerson& person, Time t, double extension) {
+  return person.samples.size() == 1 || t <= person.samples.back().t + extension;
+}
+
 PositionPrediction predicted_at(const PredictedPerson& person, Time t) {
   const std::vector<PositionPrediction>& s = person.samples;
   if (s.size() == 1 || t <= s.front().t) {

@@ -22,6 +22,14 @@ struct PredictedPerson {
 /// covariance. Requires a non-empty trajectory (see usable()).
 perception::PositionPrediction predicted_at(const PredictedPerson& person, Time t);
 
+/// Whether the prediction covers time t: a standing person (one sample) always, a moving one
+/// up to `extension` seconds past its last sample. The band keeps no distance from a person
+/// beyond that: a constant velocity continued past the horizon sweeps a person through the whole
+/// scene (through a corridor and the robot's retreat point), and the band learns to wait for
+/// that ghost to pass instead of moving (TEB extrapolates dynamic obstacles without end). The
+/// next cycle's prediction reaches further.
+bool predicted_until(const PredictedPerson& person, Time t, double extension);
+
 /// Finite samples with strictly increasing times: what predicted_at() needs. The planner
 /// skips (and counts) people that fail it rather than plan around NaN.
 bool usable(const PredictedPerson& person);

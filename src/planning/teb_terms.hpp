@@ -128,6 +128,22 @@ struct DifferentialKinematicsTerm {
   }
 };
 
+/// Turning: each segment costs weight wz^2 dt, the integral of the squared yaw rate. With the
+/// omnidirectional model nothing else ties a pose's heading to the motion (every bound is a
+/// hinge, zero inside), so without it the headings between start and goal are whatever the last
+/// solver step left: the command's yaw rate is noise, and a robot 1 cm off a corridor's centre
+/// line rocked and stalled. The term says "do not turn unless the goal asks for it", which is
+/// what the relaxed front-back constraint wants: walk backward or sideways instead.
+struct TurningTerm {
+  double scale = 0.0;
+  template <class T>
+  bool operator()(const T* p1, const T* p2, const T* log_dt, T* r) const {
+    using std::exp;
+    r[0] = T(scale) * yaw_change(p1[2], p2[2]) * exp(T(-0.5) * log_dt[0]);
+    return true;
+  }
+};
+
 /// Time optimality: each dt costs weight dt^2 (TEB EdgeTimeOptimal).
 struct TimeTerm {
   double scale = 0.0;

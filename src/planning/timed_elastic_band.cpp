@@ -88,6 +88,7 @@ double TimedElasticBand::margin(const Eigen::Vector2d& p, Time t, const TebScene
   double m = kInf;
   if (scene.field) m = teb::sample_field(*scene.field, p).distance - config_.min_obstacle_dist;
   for (const PredictedPerson& person : scene.people) {
+    if (!predicted_until(person, t, config_.person_prediction_extension)) continue;
     const perception::PositionPrediction at = predicted_at(person, t);
     const Eigen::Vector2d d = p - at.mean;
     const double n2 = std::max(d.squaredNorm(), 1e-12);
@@ -111,6 +112,7 @@ TimedElasticBand::Approach TimedElasticBand::closest_approach(const TebBand& ban
       }
     }
     for (const PredictedPerson& person : scene.people) {
+      if (!predicted_until(person, t, config_.person_prediction_extension)) continue;
       const perception::PositionPrediction at = predicted_at(person, t);
       const double m = (p - at.mean).norm() - config_.min_person_dist;
       if (m < a.margin) a = {m, i, at.mean, t};
@@ -126,7 +128,9 @@ bool TimedElasticBand::feasible(const TebBand& band, const TebScene& scene) cons
     if (scene.field && teb::sample_field(*scene.field, p).distance < config_.feasibility_min_obstacle_dist)
       return false;
     for (const PredictedPerson& person : scene.people)
-      if ((p - predicted_at(person, t).mean).norm() < config_.feasibility_min_person_dist) return false;
+      if (predicted_until(person, t, config_.person_prediction_extension) &&
+          (p - predicted_at(person, t).mean).norm() < config_.feasibility_min_person_dist)
+        return false;
     return true;
   };
   // The first pose is the robot itself: it is where it is. Midpoints catch a segment that jumps

@@ -105,6 +105,10 @@ TEST(TebPeople, InterpolatesAndExtrapolatesThePrediction) {
   PredictedPerson standing;
   standing.samples = {{1.0, {4.0, 2.0}, Eigen::Matrix2d::Identity()}};
   EXPECT_EQ(predicted_at(standing, 7.0).mean, Vector2d(4.0, 2.0));
+  EXPECT_TRUE(predicted_until(standing, 100.0, 0.0)) << "a standing person stays";
+  EXPECT_TRUE(predicted_until(person, 2.0, 0.0));
+  EXPECT_FALSE(predicted_until(person, 2.1, 0.0)) << "nothing is known past the horizon";
+  EXPECT_TRUE(predicted_until(person, 2.4, 0.5));
   EXPECT_FALSE(usable(PredictedPerson{}));
 }
 

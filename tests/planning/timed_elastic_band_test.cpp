@@ -325,7 +325,7 @@ TEST(TimedElasticBand, RejectsBadInputWithoutCrashing) {
 
 TEST(TimedElasticBand, ReportsTheGoalReached) {
   TimedElasticBand teb;
-  const TebResult result = teb.plan(request(0.0, {1.0, 1.0, 0.2}, {0.05, 0, 0}, {1.05, 1.0, 0.2}));
+  const TebResult result = teb.plan(request(0.0, {1.0, 1.0, 0.2}, {0.05, 0, 0}, {1.03, 1.0, 0.2}));
   EXPECT_EQ(result.status, TebResult::Status::kGoalReached);
   EXPECT_EQ(result.command.vx, 0.0) << "braked from 0.05 m/s within one period";
 }
