@@ -1,0 +1,89 @@
+// The TimedElasticBand driving a lagged base cycle after cycle, as the Pipeline drives it: the
+// scene tests of timed_elastic_band_test.cpp plan once; these close the loop, where a planner
+// whose headings or band drift shows up as a rocking, stalling robot.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "planning/timed_elastic_band.hpp"
+
+namespace stepaside::planning {
+namespace {
+
+constexpr double kPeriod = 0.1;
+
+// A 2.2 m corridor along x (walls beyond |y| = 1.1 m), the scenarios' corridor.
+OccupancyGrid corridor() {
+  OccupancyGrid map(360, 52, 0.05, {-2.0, -1.3});
+  for (int c = 0; c < map.width; ++c)
+    for (int r = 0; r < map.height; ++r)
+      if (std::abs(map.center_of(c, r).y()) > 1.1) map.at(c, r) = OccupancyGrid::kOccupied;
+  return map;
+}
+
+struct ClosedLoopRun {
+  std::vector<Pose2> poses;  ///< one per cycle, after the command was applied
+  std::vector<double> vx;    ///< the command's vx, one per cycle, m/s
+  double max_abs_wz = 0.0;   ///< largest yaw-rate command, rad/s
+};
+
+// The robot walks toward a local goal `lookahead` m ahead on the centre line (capped at
+// `goal_x`), as the Pipeline's local goal on a global path; the base follows each command with
+// a first-order lag of 0.2 s, like the simulated Go1's.
+ClosedLoopRun walk_the_corridor(double start_y, double goal_x, double seconds, double lookahead = 3.0) {
+  const OccupancyGrid map = corridor();
+  const DistanceField field(map);
+  TimedElasticBand teb(TebConfig{});
+  Pose2 pose(0.0, start_y, 0.0);
+  Command velocity;
+  ClosedLoopRun run;
+  for (int k = 0; k * kPeriod < seconds; ++k) {
+    TebRequest request;
+    request.now = k * kPeriod;
+    request.start = pose;
+    request.velocity = velocity;
+    request.goal = Pose2(std::min(goal_x, pose.x() + lookahead), 0.0, 0.0);
+    const std::vector<Eigen::Vector2d> path{pose.t, request.goal.t};
+    request.path = path;
+    request.field = &field;
+    const Command cmd = teb.plan(request).command;
+    run.vx.push_back(cmd.vx);
+    run.max_abs_wz = std::max(run.max_abs_wz, std::abs(cmd.wz));
+    constexpr double kStep = 0.001, kLag = 0.2;
+    for (int i = 0; i < static_cast<int>(kPeriod / kStep); ++i) {
+      velocity.vx += kStep / kLag * (cmd.vx - velocity.vx);
+      velocity.vy += kStep / kLag * (cmd.vy - velocity.vy);
+      velocity.wz += kStep / kLag * (cmd.wz - velocity.wz);
+      pose.t += pose.rotation() * Eigen::Vector2d(velocity.vx, velocity.vy) * kStep;
+      pose.yaw = wrap_angle(pose.yaw + velocity.wz * kStep);
+    }
+    run.poses.push_back(pose);
+  }
+  return run;
+}
+
+// A robot 1 cm off the centre line, walking 12 m: the relaxed model's headings are held by
+// nothing but the turning cost, and without it this robot rocked by +-0.3 rad, reversed and
+// stalled 5 m in.
+TEST(TebClosedLoop, WalksStraightDownACorridorFromSlightlyOffCentre) {
+  const ClosedLoopRun run = walk_the_corridor(0.01, 12.0, 25.0);
+  // 12 m at up to 1 m/s, with the lagged start: ~14 s for a robot that keeps going.
+  const auto arrived = std::find_if(run.poses.begin(), run.poses.end(), [](const Pose2& p) { return p.x() > 11.8; });
+  ASSERT_NE(arrived, run.poses.end()) << "stalled at x = " << run.poses.back().x();
+  const auto arrival = arrived - run.poses.begin();
+  EXPECT_LT(static_cast<double>(arrival) * kPeriod, 16.0);
+  double max_abs_yaw = 0.0;
+  for (const Pose2& p : run.poses) max_abs_yaw = std::max(max_abs_yaw, std::abs(p.yaw));
+  EXPECT_LT(max_abs_yaw, 0.1) << "the heading wandered in a straight corridor";
+  EXPECT_LT(run.max_abs_wz, 0.4);
+  EXPECT_GT(*std::min_element(run.vx.begin(), run.vx.begin() + arrival), -0.05) << "it reversed with the goal ahead";
+  // It stops at the goal (TEB's 5 cm tolerance, a little more for the lagged stop).
+  EXPECT_NEAR(run.poses.back().x(), 12.0, 0.1);
+  EXPECT_NEAR(run.poses.back().y(), 0.0, 0.1);
+}
+
+}  // namespace
+}  // namespace stepaside::planning
