@@ -144,8 +144,19 @@ void PointwiseLio::commit(const State& s, const Cov& P) {
   P_ = 0.5 * (P + P.transpose());
 }
 
+void PointwiseLio::raise_variance(int index, double std) { P_(index, index) = std::max(P_(index, index), std * std); }
+
 void PointwiseLio::update_imu(const ImuReading& r) {
   const Eigen::Vector3d w_m = r.sample.gyro, a_m = r.sample.accel;
+  // A clipped axis says only that the truth is beyond the limit, by an unknown amount of the
+  // order of the range itself (a foot impact clipped at 2 g may peak at 6 g). The random walk of
+  // w and a (process noise tuned to follow a measured signal) would hold the state near the
+  // limit and make the LiDAR fight it, so the axis's variance is raised to at least the range
+  // squared: while it is clipped the LiDAR residuals alone carry it, as the model intends.
+  for (int i = 0; i < 3; ++i) {
+    if (!r.gyro_ok[i]) raise_variance(kOmega + i, config_.imu.gyro_saturation);
+    if (!r.accel_ok[i]) raise_variance(kAcc + i, config_.imu.accel_saturation);
+  }
   if (!imu_seen_) {
     // The output states start at the first reading (as Point-LIO starts them at the IMU mean).
     imu_seen_ = true;
@@ -280,8 +291,8 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   Time t_end = std::max(frame.stamp, x_.t);
   for (const Time t : pts.time) t_end = std::max(t_end, t);
 
-  // The points that update the filter: one per leaf, taken in time order.
-  std::vector<std::size_t> selected = voxel_select(pts.lidar, config_.scan_leaf_size);
+  // The points that update the filter: one per leaf, spread over the frame, taken in time order.
+  std::vector<std::size_t> selected = voxel_select(pts.lidar, pts.time, config_.scan_leaf_size);
   std::stable_sort(selected.begin(), selected.end(),
                    [&](std::size_t a, std::size_t b) { return pts.time[a] < pts.time[b]; });
 

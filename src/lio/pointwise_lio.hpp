@@ -14,12 +14,16 @@
 // Measurements:
 //   IMU    w_m = w + b_g + n,  a_m = a + b_a + n, axis by axis; an axis reading at or near its
 //          range is left out, so a saturated gyro or accelerometer does not drag the state to
-//          the clipping limit: LiDAR residuals carry that axis until it reads again.
+//          the clipping limit, and its state's variance is raised to at least the range squared
+//          (the truth is beyond the limit by an unknown amount): LiDAR residuals carry that axis
+//          until it reads again, instead of fighting a random walk held near the limit.
 //   LiDAR  each point p_L at time t_j, placed with the pose at t_j, must lie on the plane fitted
 //          to its 5 nearest map points: r = n . (R(t_j) (R_IL p_L + t_IL) + p(t_j)) + d = 0.
 // Points are processed in groups of `group_duration` (Point-LIO groups equal time stamps; the
 // MID360 stamps every point differently): one propagation and one iterated update per group,
-// each point placed with the group's state carried to its own time at constant w and v.
+// each point placed with the group's state carried to its own time at constant w and v. The
+// update points (one per `scan_leaf_size` leaf) are chosen spread over the frame's time, so
+// every millisecond of the frame has its LiDAR update (voxel_select).
 //
 // The map is an iVox-like VoxelHashMap of downsampled deskewed points, trimmed to a radius
 // around the robot. See lio/odometry.hpp for the interface and the input/health rules.
@@ -76,6 +80,8 @@ class PointwiseLio final : public Odometry {
   Cov initial_covariance() const;
   void propagate(Time t);
   void update_imu(const ImuReading& r);
+  /// Adds variance to the error-state component `index` so its standard deviation is at least `std`.
+  void raise_variance(int index, double std);
   /// The iterated update of one point group (indices into `selected` points); returns the
   /// matched count and adds their |residual| to `abs_residual_sum`.
   int update_points(const FramePoints& pts, const std::vector<std::size_t>& group, double& abs_residual_sum);

@@ -184,6 +184,27 @@ TEST(PointwiseLioSequence, ClippedGyroAxisNoLongerBiasesTheEstimate) {
   EXPECT_LT(steady_rate(without_check), 2.3);
 }
 
+// The IMU-saturation scene: a 2 g accelerometer on a hard trot reads its limit for most of each
+// bounce. Holding the clipped axis's state near the limit (the random walk tuned to follow a
+// measured signal) let the vertical error reach 0.2 m within a second; with the clipped axis
+// left to the LiDAR the run stays within the saturation bound.
+TEST(PointwiseLioSequence, ClippedAccelerometerIsCarriedByTheLidar) {
+  sim::Scenario sc = testing::load("imu_saturation.yaml");
+  sc.duration = 3.0;
+  ASSERT_EQ(sc.robot.task.kind, Task::Kind::kGoTo);
+  auto controller = std::make_unique<sim::WaypointsController>(std::vector<Eigen::Vector2d>{sc.robot.task.goal.t},
+                                                               false, sc.waypoints);
+  LioConfig c;
+  c.imu.accel_saturation = sc.imu.accel_range;
+  PointwiseLio odom(c);
+  const auto r = testing::run_sequence(sc, odom, [&](const sim::SensorData& d) { return controller->step(d); });
+  EXPECT_GT(odom.counters().imu_saturated_axes, 200u);
+  EXPECT_EQ(r.diverged, 0);
+  // The bound with saturation (0.05 m measured over these 3 s, 0.2 m before).
+  EXPECT_LT(r.rmse(), 0.10);
+  EXPECT_LT(*std::max_element(r.errors.begin(), r.errors.end()), 0.15);
+}
+
 TEST(PointwiseLioSequence, ShortTrotStaysWithinAteBound) {
   sim::Scenario sc = testing::load("static_trot.yaml");
   sc.duration = 6.0;
