@@ -21,6 +21,7 @@ struct EvalLioArgs {
   std::optional<std::filesystem::path> config;
   std::optional<double> duration;
   std::optional<std::uint64_t> seed;
+  std::string prior_map;
   bool quiet = false;
 };
 
@@ -32,6 +33,7 @@ void run_eval_lio(const EvalLioArgs& args) {
   if (args.config) formats::read_config(formats::YamlNode::load_file(*args.config), options.config);
   options.config.odometry = args.odometry;
   options.out_dir = args.out;
+  options.prior_map = args.prior_map;
   options.progress = !args.quiet;
   const eval::LioEvalResult r = eval::run_lio_eval(sc, options);
   const auto& s = r.summary;
@@ -42,7 +44,8 @@ void run_eval_lio(const EvalLioArgs& args) {
              s["divergences"].get<int>());
   fmt::print("  ATE RMSE {} m, max {} m, RPE {} m / {} deg per 10 m, deskew {} m\n", num("ate_rmse_m"),
              num("max_error_m"), num("rpe_trans_m_per_10m"), num("rpe_rot_deg_per_10m"), num("deskew_error_m"));
-  fmt::print("  {} ms per frame (median), {} ms (p99)\n", num("ms_per_frame_median"), num("ms_per_frame_p99"));
+  fmt::print("  {} ms per frame (median), {} ms (p99), odometry output {} Hz\n", num("ms_per_frame_median"),
+             num("ms_per_frame_p99"), num("output_rate_hz"));
   fmt::print("summary: {}\nreport: {}\n", r.summary_path.string(), r.report_path.string());
 }
 
@@ -62,6 +65,8 @@ void add_eval_lio_command(CLI::App& app) {
   cmd->add_option("--duration", args->duration, "Simulate this many seconds instead of the scenario's")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Seed instead of the scenario's");
+  cmd->add_option("--prior-map", args->prior_map,
+                  "Seed the odometry's map first: 'known' (the scenario's world) or a PCD file (map frame)");
   cmd->add_flag("--quiet", args->quiet, "No progress bar");
   cmd->callback([args] { run_eval_lio(*args); });
 }

@@ -6,13 +6,16 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <stdexcept>
 
 #include "eval/lio_report.hpp"
 #include "eval/progress.hpp"
 #include "eval/sim_run.hpp"
+#include "formats/pcd.hpp"
 #include "lio/make_odometry.hpp"
 #include "perception/posed_cloud.hpp"
 #include "sim/simulator.hpp"
+#include "sim/world.hpp"
 
 namespace stepaside::eval {
 namespace {
@@ -63,6 +66,15 @@ Rpe relative_pose_error(const std::vector<Pose3>& est, const std::vector<Pose3>&
   return {sum_t / n, sum_r / n};
 }
 
+// Points every `spacing` on the rectangle corner + a u + b v, 0 <= a, b <= 1 (|u|, |v| its sides).
+void sample_rectangle(const Eigen::Vector3d& corner, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
+                      double spacing, std::vector<Eigen::Vector3d>& out) {
+  const int nu = std::max(1, static_cast<int>(std::ceil(u.norm() / spacing)));
+  const int nv = std::max(1, static_cast<int>(std::ceil(v.norm() / spacing)));
+  for (int i = 0; i <= nu; ++i)
+    for (int j = 0; j <= nv; ++j) out.push_back(corner + (i / double(nu)) * u + (j / double(nv)) * v);
+}
+
 }  // namespace
 
 lio::LioConfig config_for_scenario(const sim::Scenario& sc, lio::LioConfig c) {
@@ -76,6 +88,62 @@ lio::LioConfig config_for_scenario(const sim::Scenario& sc, lio::LioConfig c) {
   return c;
 }
 
+std::vector<Eigen::Vector3d> known_map_points(const sim::Scenario& sc, double spacing) {
+  if (!(spacing > 0.0) || !std::isfinite(spacing)) throw std::invalid_argument("known_map_points: spacing must be > 0");
+  const sim::WorldSpec& w = sc.world;
+  const sim::StaticWorld world(w.map, w.wall_height, w.boxes, w.cylinders, w.ceiling_height);
+  std::vector<Eigen::Vector3d> out;
+  // Floor (and ceiling) over the rasterised footprint's extent: the map's, or the boxes' and
+  // cylinders' with a margin on an open floor.
+  const OccupancyGrid& extent = world.footprint();
+  if (!extent.empty()) {
+    const Eigen::Vector2d lo = extent.origin, size = extent.extent_max() - extent.origin;
+    sample_rectangle({lo.x(), lo.y(), 0.0}, {size.x(), 0, 0}, {0, size.y(), 0}, spacing, out);
+    if (w.ceiling_height > 0.0)
+      sample_rectangle({lo.x(), lo.y(), w.ceiling_height}, {size.x(), 0, 0}, {0, size.y(), 0}, spacing, out);
+  }
+  // Walls: the faces of occupied cells that border a free cell, extruded to the wall height.
+  const OccupancyGrid& m = w.map;
+  const double r = m.resolution;
+  const Eigen::Vector3d up(0.0, 0.0, w.wall_height);
+  const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
+  for (int row = 0; row < m.height; ++row)
+    for (int col = 0; col < m.width; ++col) {
+      if (!m.occupied(col, row)) continue;
+      const Eigen::Vector2d c = m.center_of(col, row);
+      for (int k = 0; k < 4; ++k) {
+        if (!m.in_bounds(col + dc[k], row + dr[k]) || m.occupied(col + dc[k], row + dr[k])) continue;
+        const Eigen::Vector2d n(dc[k], dr[k]), along(-dr[k], dc[k]);
+        const Eigen::Vector2d start = c + 0.5 * r * n - 0.5 * r * along;
+        sample_rectangle({start.x(), start.y(), 0.0}, {r * along.x(), r * along.y(), 0.0}, up, spacing, out);
+      }
+    }
+  for (const sim::Box& b : w.boxes) {
+    const Eigen::Vector3d ex(std::cos(b.yaw), std::sin(b.yaw), 0.0), ey(-ex.y(), ex.x(), 0.0);
+    const Eigen::Vector3d hx = 0.5 * b.size.x() * ex, hy = 0.5 * b.size.y() * ey;
+    const Eigen::Vector3d bottom = b.center - Eigen::Vector3d(0, 0, 0.5 * b.size.z());
+    const Eigen::Vector3d height(0.0, 0.0, b.size.z());
+    const Eigen::Vector3d corners[4] = {bottom - hx - hy, bottom + hx - hy, bottom + hx + hy, bottom - hx + hy};
+    for (int k = 0; k < 4; ++k) sample_rectangle(corners[k], corners[(k + 1) % 4] - corners[k], height, spacing, out);
+    sample_rectangle(corners[0] + height, 2.0 * hx, 2.0 * hy, spacing, out);
+  }
+  for (const sim::Cylinder& c : w.cylinders) {
+    const int around = std::max(8, static_cast<int>(std::ceil(2.0 * M_PI * c.radius / spacing)));
+    const int up_n = std::max(1, static_cast<int>(std::ceil(c.height / spacing)));
+    for (int i = 0; i < around; ++i) {
+      const double a = 2.0 * M_PI * i / around;
+      const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+      const Eigen::Vector2d rim = c.center + c.radius * dir;
+      for (int j = 0; j <= up_n; ++j) out.emplace_back(rim.x(), rim.y(), c.height * j / up_n);
+      for (double s = 0.0; s < c.radius; s += spacing) {
+        const Eigen::Vector2d p = c.center + s * dir;
+        out.emplace_back(p.x(), p.y(), c.height);
+      }
+    }
+  }
+  return out;
+}
+
 LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& options) {
   const lio::LioConfig config = config_for_scenario(sc, options.config);
   const auto odometry = lio::make_odometry(config);
@@ -84,12 +152,34 @@ LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& option
   const Pose3 T_base_lidar = sim.T_base_lidar();
   std::vector<StampedPose> truth{{0.0, sim.truth().T_world_base}};
   odometry->initialize(truth.front().pose, 0.0);
+  std::size_t prior_map_points = 0;
+  if (!options.prior_map.empty()) {
+    std::vector<Eigen::Vector3d> prior;
+    if (options.prior_map == "known") {
+      prior = known_map_points(sc);
+    } else {
+      const formats::PcdCloud cloud = formats::read_pcd(options.prior_map);
+      prior.reserve(cloud.frame.points.size());
+      // A PCD may hold NaN returns (formats/pcd.hpp keeps them as stored): not map points.
+      for (const LidarPoint& p : cloud.frame.points)
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) prior.emplace_back(p.x, p.y, p.z);
+    }
+    if (prior.empty()) throw std::invalid_argument("prior map " + options.prior_map + " has no points");
+    odometry->seed_map(prior);
+    prior_map_points = prior.size();
+  }
+  // What the odometry's map holds before the first frame: the seeded prior, downsampled.
+  const std::size_t map_points_at_start = odometry->map_points().size();
 
   LioEvalResult result;
   std::vector<Pose3> est_ends, true_ends;
   std::vector<double> frame_ms;
   double sum_sq = 0.0, max_error = 0.0, deskew_sum = 0.0;
   std::size_t deskew_n = 0;
+  // The high-rate odometry: every pose the filter put out (OdometryFrame::trajectory) and the
+  // time they span.
+  std::size_t trajectory_samples = 0;
+  Time first_sample = NAN, last_sample = NAN;
   int divergences = 0;
   lio::OdometryCounters counters;
   ProgressBar bar(fmt::format("eval lio {} {}", odometry->name(), sc.name), options.progress);
@@ -113,6 +203,11 @@ LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& option
       counters = out.counters;
       if (out.health == lio::OdometryHealth::kDiverged) ++divergences;
       if (out.health == lio::OdometryHealth::kInitializing) continue;
+      if (!out.trajectory.empty()) {
+        trajectory_samples += out.trajectory.size();
+        if (std::isnan(first_sample)) first_sample = out.trajectory.front().t;
+        last_sample = out.trajectory.back().t;
+      }
       const Pose3 T_true = perception::pose_at(truth, out.stamp);
       const double e = (out.T_map_base.t - T_true.t).norm();
       sum_sq += e * e;
@@ -141,10 +236,15 @@ LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& option
 
   const Rpe rpe = relative_pose_error(est_ends, true_ends);
   const double n = static_cast<double>(est_ends.size());
+  const double sample_span = last_sample - first_sample;
+  const double output_rate = sample_span > 0.0 ? static_cast<double>(trajectory_samples) / sample_span : NAN;
   result.summary = {
       {"scenario", sc.name},
       {"odometry", odometry->name()},
       {"duration_s", sc.duration},
+      {"prior_map", options.prior_map.empty() ? nlohmann::json() : nlohmann::json(options.prior_map)},
+      {"prior_map_points", prior_map_points},
+      {"map_points_at_start", map_points_at_start},
       {"frames", est_ends.size()},
       {"divergences", divergences},
       {"ate_rmse_m", number_or_null(n > 0 ? std::sqrt(sum_sq / n) : NAN)},
@@ -154,6 +254,8 @@ LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& option
       {"deskew_error_m", number_or_null(deskew_n > 0 ? deskew_sum / static_cast<double>(deskew_n) : NAN)},
       {"ms_per_frame_median", percentile(frame_ms, 0.5)},
       {"ms_per_frame_p99", percentile(frame_ms, 0.99)},
+      {"output_rate_hz", number_or_null(output_rate)},
+      {"trajectory_samples", trajectory_samples},
       {"counters",
        {{"imu_nonfinite", counters.imu_nonfinite},
         {"imu_out_of_order", counters.imu_out_of_order},

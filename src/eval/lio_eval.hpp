@@ -21,10 +21,18 @@
 //   ms_per_frame_median, ms_per_frame_p99
 //                        CPU time (of the thread) of push_frame plus the period's push_imu
 //                        calls: on a shared machine, wall time would count the others too
+//   output_rate_hz       the effective odometry rate: poses in the frames' high-rate
+//                        trajectories (OdometryFrame::trajectory) per second of the time they
+//                        span (null with fewer than two); trajectory_samples is their count
+//   prior_map, prior_map_points, map_points_at_start
+//                        the --prior-map source (null for none), how many points it gave, and
+//                        how many the odometry's map held before the first frame (after its
+//                        own downsampling): 0 without a prior map
 // plus scenario, odometry, frames, divergences and the odometry's input counters.
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,6 +45,9 @@ namespace stepaside::eval {
 
 struct LioEvalOptions {
   lio::LioConfig config;            ///< `odometry` picks the filter
+  /// Seeds the odometry's map before the first frame (lio::Odometry::seed_map): empty for none,
+  /// "known" for the scenario's own world (known_map_points), or a PCD file in the map frame.
+  std::string prior_map;
   std::filesystem::path out_dir;    ///< lio.json and report.html go here
   bool progress = true;             ///< progress bar on stderr
 };
@@ -58,6 +69,13 @@ struct LioEvalResult {
 /// The config an odometry on this simulated robot would be given: `base` with the scenario's
 /// extrinsics, accelerometer unit and IMU ranges.
 lio::LioConfig config_for_scenario(const sim::Scenario& scenario, lio::LioConfig base);
+
+/// The scenario's static world as surface points (world = map frame) every `spacing` m: the
+/// floor over the map's extent, the exposed faces of occupied map cells up to the wall height,
+/// the boxes' sides and tops, the cylinders' mantles and tops, and the ceiling if there is one.
+/// What a robot working in a known map would have as its prior map. Throws
+/// std::invalid_argument for spacing <= 0.
+std::vector<Eigen::Vector3d> known_map_points(const sim::Scenario& scenario, double spacing = 0.1);
 
 LioEvalResult run_lio_eval(const sim::Scenario& scenario, const LioEvalOptions& options);
 
