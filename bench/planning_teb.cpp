@@ -79,7 +79,7 @@ void BM_TebCycle(benchmark::State& state) {
   Command velocity;
   Time now = 0.0;
   std::vector<double> cycle_ms;
-  double poses = 0.0, candidates = 0.0;
+  double poses = 0.0, candidates = 0.0, reinitialised = 0.0, band_time = 0.0, travelled = 0.0;
   for (auto _ : state) {
     const std::vector<PredictedPerson> predicted = predictions(people, now);
     TebRequest request;
@@ -93,11 +93,14 @@ void BM_TebCycle(benchmark::State& state) {
     const TebResult result = teb.plan(request);
     cycle_ms.push_back(cpu_ms() - t0);
     candidates += result.candidates;
+    reinitialised += result.reinitialised ? 1.0 : 0.0;
     poses += teb.band() ? teb.band()->size() : 0;
+    band_time += teb.band() ? teb.band()->total_time() : 0.0;
 
     state.PauseTiming();
     velocity = result.command;
     pose.t += pose.rotation() * Eigen::Vector2d(velocity.vx, velocity.vy) * kPeriod;
+    travelled += std::hypot(velocity.vx, velocity.vy) * kPeriod;
     pose.yaw = wrap_angle(pose.yaw + velocity.wz * kPeriod);
     for (Walker& w : people) w.position += w.velocity * kPeriod;
     now += kPeriod;
@@ -115,6 +118,10 @@ void BM_TebCycle(benchmark::State& state) {
   state.counters["p99_cpu_ms"] = quantile(0.99);
   state.counters["poses"] = poses / static_cast<double>(cycle_ms.size());
   state.counters["candidates"] = candidates / static_cast<double>(cycle_ms.size());
+  state.counters["reinitialised"] = reinitialised / static_cast<double>(cycle_ms.size());
+  // The band's duration and the robot's mean speed say whether a long band is a slow one.
+  state.counters["band_s"] = band_time / static_cast<double>(cycle_ms.size());
+  state.counters["speed_mps"] = travelled / (kPeriod * static_cast<double>(cycle_ms.size()));
 }
 BENCHMARK(BM_TebCycle)
     ->ArgNames({"differential", "people"})

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "planning/teb_obstacle_term.hpp"
+#include "planning/teb_people_term.hpp"
 
 namespace stepaside::planning {
 namespace {
@@ -281,29 +282,23 @@ bool TebBand::solve(const Command& velocity, const TebScene& scene, double obsta
     }
   }
   // Each person where it is predicted to be when the band reaches the pose, the time fixed for
-  // this round (as TEB's dynamic obstacle edge does).
+  // this round (as TEB's dynamic obstacle edge does); all of a pose's people in one block.
+  const teb::PersonHinges hinges{c.person_uncertainty_sigmas, c.min_person_dist + c.penalty_epsilon,
+                                 c.person_inflation_dist, teb::scale(c.weight_dynamic_obstacle * obstacle_multiplier),
+                                 teb::scale(c.weight_dynamic_obstacle_inflation * obstacle_multiplier)};
   double t = scene.now;
   for (int i = 1; i + 1 < n; ++i) {
     t += dts_[i - 1];
     const Eigen::Vector2d p(poses_[i][0], poses_[i][1]);
+    std::vector<teb::PersonAtPose> near;
     for (const PredictedPerson& person : scene.people) {
       if (!predicted_until(person, t, c.person_prediction_extension)) continue;
       const perception::PositionPrediction at = predicted_at(person, t);
       if ((p - at.mean).norm() > c.person_cutoff_dist) continue;
-      auto* term = new teb::PersonTerm;
-      term->mean[0] = at.mean.x();
-      term->mean[1] = at.mean.y();
-      term->cov[0] = at.covariance(0, 0);
-      term->cov[1] = at.covariance(0, 1);
-      term->cov[2] = at.covariance(1, 1);
-      term->sigmas = c.person_uncertainty_sigmas;
-      term->min_dist = c.min_person_dist + c.penalty_epsilon;
-      term->inflation_dist = c.person_inflation_dist;
-      term->scale_min = teb::scale(c.weight_dynamic_obstacle * obstacle_multiplier);
-      term->scale_inflation = teb::scale(c.weight_dynamic_obstacle_inflation * obstacle_multiplier);
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<teb::PersonTerm, 2, 3>(term), nullptr,
-                               poses_[i].data());
+      near.push_back({{at.mean.x(), at.mean.y()},
+                      {at.covariance(0, 0), at.covariance(0, 1), at.covariance(1, 1)}});
     }
+    if (!near.empty()) problem.AddResidualBlock(new teb::PeopleTerm(std::move(near), hinges), nullptr, poses_[i].data());
   }
   // Each via-point pulls the interior pose nearest to it, searched forward from the previous
   // via-point's pose so that the band follows the path in order (TEB's association).

@@ -155,29 +155,6 @@ struct TimeTerm {
   }
 };
 
-/// A predicted person at the time stamp of one pose (TEB EdgeDynamicObstacle, but with the
-/// prediction's own mean and covariance instead of a constant-velocity centroid): hinges at
-/// min_dist and inflation_dist on d = |p - mean| - sigmas * sqrt(u^T C u), the centre distance
-/// less the prediction's spread along the unit direction u from the person to the pose.
-struct PersonTerm {
-  double mean[2] = {0, 0};
-  double cov[3] = {0, 0, 0};  ///< xx, xy, yy
-  double sigmas = 1.0;
-  double min_dist = 0.0, inflation_dist = 0.0, scale_min = 0.0, scale_inflation = 0.0;
-
-  template <class T>
-  bool operator()(const T* p, T* r) const {
-    using std::sqrt;
-    const T dx = p[0] - T(mean[0]), dy = p[1] - T(mean[1]);
-    const T n2 = dx * dx + dy * dy + T(1e-12);  // keeps the derivative finite on the centre
-    const T spread2 = (T(cov[0]) * dx * dx + T(2.0 * cov[1]) * dx * dy + T(cov[2]) * dy * dy) / n2;
-    const T d = sqrt(n2) - T(sigmas) * sqrt(spread2 + T(1e-12));
-    r[0] = d < T(min_dist) ? T(scale_min) * (T(min_dist) - d) : T(0.0);
-    r[1] = d < T(inflation_dist) ? T(scale_inflation) * (T(inflation_dist) - d) : T(0.0);
-    return true;
-  }
-};
-
 /// Pull of the band pose nearest a via-point of the global path toward it (TEB EdgeViaPoint).
 struct ViaPointTerm {
   double point[2] = {0, 0};

@@ -211,11 +211,23 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
                         : std::span<const Eigen::Vector2d>{};
 
   // 1-2. The current band, warm-started unless the goal jumped.
-  const bool warm = band_ && band_->size() >= 2 &&
-                    (band_->pose(band_->size() - 1).t - request.goal.t).norm() <= config_.force_reinit_new_goal_dist;
-  TebBand current = warm ? *band_ : TebBand(config_, model_);
-  if (warm) current.prune(request.start, request.goal);
-  else current.initialise(request.start, request.velocity, request.goal, interior);
+  // A warm start that is already worse than a fresh band is no warm start: among people a band
+  // that waited for someone keeps its knots (back-and-forth poses the acceleration bounds hold in
+  // place) long after they are gone (TEB drops detouring candidates against fresh ones the same
+  // way, max_ratio_detours_duration_best_duration).
+  TebBand fresh(config_, model_);
+  fresh.initialise(request.start, request.velocity, request.goal, interior);
+  bool warm = band_ && band_->size() >= 2 &&
+              (band_->pose(band_->size() - 1).t - request.goal.t).norm() <= config_.force_reinit_new_goal_dist;
+  TebBand current = warm ? *band_ : fresh;
+  if (warm) {
+    current.prune(request.start, request.goal);
+    if (selection_cost(fresh, scene) < config_.selection_cost_hysteresis * selection_cost(current, scene)) {
+      current = std::move(fresh);
+      warm = false;
+      result.reinitialised = true;
+    }
+  }
   std::vector<TebBand> bands;  // the usable ones, the current band first if it is one
   const bool current_solved = current.optimise(request.velocity, scene);
   if (current_solved) bands.push_back(current);

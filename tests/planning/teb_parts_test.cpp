@@ -9,6 +9,7 @@
 #include "planning/homotopy_detours.hpp"
 #include "planning/teb_obstacle_term.hpp"
 #include "planning/teb_people.hpp"
+#include "planning/teb_people_term.hpp"
 #include "test_maps.hpp"
 
 namespace stepaside::planning {
@@ -64,6 +65,47 @@ TEST(TebObstacleTerm, ResidualsAreTheTwoHinges) {
   ASSERT_TRUE(term.Evaluate(params, r, jacobians));
   EXPECT_EQ(r[0], 0.0);
   EXPECT_EQ(r[1], 0.0);
+}
+
+TEST(TebPeopleTerm, HingesPerPersonWithTheirExactSlope) {
+  // One person right beside the pose, with an elongated spread, one far away.
+  teb::PersonAtPose close{{0.5, 0.2}, {0.04, 0.01, 0.02}}, far{{5.0, 0.0}, {0.01, 0.0, 0.01}};
+  const teb::PersonHinges hinges{1.0, 0.75, 1.2, 10.0, 1.0};
+  const teb::PeopleTerm term({close, far}, hinges);
+  ASSERT_EQ(term.num_residuals(), 4);
+  double pose[3] = {0.0, 0.0, 0.3};
+  const double* params[] = {pose};
+  double r[4], j[12];
+  double* jacobians[] = {j};
+  ASSERT_TRUE(term.Evaluate(params, r, jacobians));
+  double g[2];
+  const double d = teb::PeopleTerm::distance(close, 1.0, 0.0, 0.0, g);
+  EXPECT_LT(d, std::hypot(0.5, 0.2)) << "the spread brings the person closer";
+  EXPECT_NEAR(r[0], 10.0 * (0.75 - d), 1e-12);
+  EXPECT_NEAR(r[1], 1.0 * (1.2 - d), 1e-12);
+  EXPECT_EQ(r[2], 0.0) << "the far person is outside both hinges";
+  EXPECT_EQ(r[3], 0.0);
+  for (int k : {2, 5, 6, 7, 8, 9, 10, 11}) EXPECT_EQ(j[k], 0.0) << "no slope in theta or from the far person";
+  // The analytic slope agrees with central differences of the residual.
+  for (int axis = 0; axis < 2; ++axis) {
+    double plus[3] = {0.0, 0.0, 0.3}, minus[3] = {0.0, 0.0, 0.3};
+    plus[axis] += 1e-6;
+    minus[axis] -= 1e-6;
+    double rp[4], rm[4];
+    const double* pp[] = {plus};
+    const double* pm[] = {minus};
+    ASSERT_TRUE(term.Evaluate(pp, rp, nullptr));
+    ASSERT_TRUE(term.Evaluate(pm, rm, nullptr));
+    EXPECT_NEAR(j[axis], (rp[0] - rm[0]) / 2e-6, 1e-5);
+    EXPECT_NEAR(j[3 + axis], (rp[1] - rm[1]) / 2e-6, 1e-6);
+  }
+  EXPECT_GT(j[0], 0.0) << "moving toward the person (+x) lowers d and raises the residual";
+  // On the person's centre the term stays finite.
+  pose[0] = 0.5;
+  pose[1] = 0.2;
+  ASSERT_TRUE(term.Evaluate(params, r, jacobians));
+  for (double v : r) EXPECT_TRUE(std::isfinite(v));
+  for (double v : j) EXPECT_TRUE(std::isfinite(v));
 }
 
 TEST(HomotopyDetours, WindingTellsTheSides) {
