@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "eval/run_mcap.hpp"
 #include "eval/sim_run.hpp"
+#include "formats/yaml_config.hpp"
 #include "ros2/dds_sim.hpp"
 #include "sim/scenario.hpp"
 
@@ -21,6 +22,8 @@ struct SimArgs {
   std::optional<int> seed;
   std::optional<double> duration;
   std::optional<std::string> controller;
+  std::optional<std::filesystem::path> config;
+  std::optional<std::string> perception;
   std::optional<std::filesystem::path> record;
   bool no_counterfactual = false;
   bool no_mcap = false;
@@ -50,6 +53,8 @@ void run_sim(const SimArgs& args) {
   if (args.dds) return run_dds(args, sc);
   eval::RunOptions options;
   options.controller = args.controller.value_or(sc.controller);
+  if (args.config) formats::read_config(formats::YamlNode::load_file(*args.config), options.pipeline);
+  if (args.perception) options.pipeline.perception = *args.perception;
   options.out_dir = args.out;
   options.record_dir = args.record;
   options.counterfactual = !args.no_counterfactual;
@@ -86,6 +91,15 @@ void add_sim_command(CLI::App& app) {
                   fmt::format("Who drives the robot: {} (default: the scenario's `controller`, else passive)",
                               fmt::join(eval::controller_names(), ", ")))
       ->check(CLI::IsMember(eval::controller_names()));
+  sim->add_option("--config", args->config,
+                  "Pipeline settings for the proactive, conventional and orca controllers (YAML, any subset of "
+                  "the `pipeline:` keys of config/robot.yaml; every key is documented in "
+                  "src/pipeline/pipeline_config.hpp)")
+      ->check(CLI::ExistingFile);
+  sim->add_option("--perception", args->perception,
+                  "Where the pipeline controllers get people and the pose: truth (ground truth) or full (LiDAR "
+                  "and IMU only); overrides --config")
+      ->check(CLI::IsMember({"truth", "full"}));
   sim->add_option("--record", args->record,
                   "Also write the sensor stream (LiDAR with per-point time and labels, IMU, true poses) to this "
                   "directory (docs/recording.md)");

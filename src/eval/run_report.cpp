@@ -260,6 +260,8 @@ nlohmann::json RunReportBuilder::cycle_json(const pipeline::CycleDiagnostics& cy
                    {"risk", cycle.risk},
                    {"ttc", optional_number(cycle.time_to_conflict, 0.01)},
                    {"target", target},
+                   {"command", {round_to(cycle.command.vx, 0.001), round_to(cycle.command.vy, 0.001),
+                                round_to(cycle.command.wz, 0.001)}},
                    {"tracks", tracks},
                    {"band", band},
                    {"path", path_index(cycle.global_path)},

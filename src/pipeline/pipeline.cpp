@@ -121,26 +121,44 @@ void Pipeline::update_tracks(Time t) {
 }
 
 std::vector<StampedPose> Pipeline::robot_future(Time t, const Pose2& robot) const {
-  // Navigating: the robot walks its global path at the nominal speed (ConflictRisk's "planned
-  // path with its timing"); otherwise it holds its pose.
+  // ConflictRisk's "pose when idle, planned path with its timing when navigating". While the
+  // robot yields (AVOIDING, RESUMING) the question is whether it could resume now, so the future
+  // is the resumed task's, not the pose it is holding: the path to the goal (the interrupted
+  // course), or the walk back to the remembered pose. Judged against the held pose instead, a
+  // robot that stops for a person still 4 m away sees no conflict within the horizon, resumes,
+  // and meets the same person again (two cycles for one encounter).
   const Pose3 here = Pose3::from_pose2(robot);
-  if (!(behavior_.state() == behavior::State::kNavigating) || global_path_.size() < 2) return {{t, here}};
+  const behavior::State state = behavior_.state();
+  const bool yielding = state == behavior::State::kAvoiding || state == behavior::State::kResuming;
+  const bool navigating = behavior_.task().kind == Task::Kind::kGoTo;
+  std::vector<Eigen::Vector2d> route;
+  if (navigating && (state == behavior::State::kNavigating || yielding)) {
+    if (global_path_.size() >= 2) {
+      route.push_back(robot.t);
+      for (std::size_t i = nearest_segment(global_path_, robot.t) + 1; i < global_path_.size(); ++i)
+        route.push_back(global_path_[i]);
+    } else {
+      route = {robot.t, behavior_.task().goal.t};
+    }
+  } else if (!navigating && yielding) {
+    route = {robot.t, behavior_.task().goal.t};
+  }
   std::vector<StampedPose> future{{t, here}};
+  if (route.size() < 2) return future;
   const double step = config_.prediction.horizon_step;
   const double horizon = config_.prediction.horizon;
-  std::size_t seg = nearest_segment(global_path_, robot.t);
+  std::size_t next = 1;
   Eigen::Vector2d p = robot.t;
-  for (double tau = step; tau <= horizon + 1e-9; tau += step) {
+  for (double tau = step; tau <= horizon + 1e-9 && next < route.size(); tau += step) {
     double remaining = config_.nominal_speed * step;
-    while (remaining > 0.0 && seg + 1 < global_path_.size()) {
-      const Eigen::Vector2d to_next = global_path_[seg + 1] - p;
+    while (remaining > 0.0 && next < route.size()) {
+      const Eigen::Vector2d to_next = route[next] - p;
       if (to_next.norm() > remaining) {
         p += remaining * to_next.normalized();
         remaining = 0.0;
       } else {
-        p = global_path_[seg + 1];
+        p = route[next++];
         remaining -= to_next.norm();
-        ++seg;
       }
     }
     future.push_back({t + tau, Pose3::from_pose2(Pose2(p, robot.yaw))});
@@ -200,10 +218,10 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
     return {};
   }
   const bool follow_path = decision.navigating && decision.state != behavior::State::kAvoiding;
-  if (follow_path)
-    update_global_path(t, robot, *decision.target);
-  else
-    global_path_.clear();
+  // While avoiding, the global path is kept (not followed): it is the interrupted course that
+  // robot_future() tests for resuming.
+  if (follow_path) update_global_path(t, robot, *decision.target);
+  else if (!decision.navigating) global_path_.clear();
 
   static_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), {});
 
