@@ -72,6 +72,15 @@ void run_sim(const SimArgs& args) {
   fmt::print("  collisions: {}   min. clearance to a person: {}\n", s["collisions"].get<int>(),
              s["min_person_clearance_m"].is_null() ? std::string("no person met")
                                                    : fmt::format("{:.2f} m", s["min_person_clearance_m"].get<double>()));
+  if (const auto m = s.find("metrics"); m != s.end() && m->contains("success") && m->at("success").is_boolean()) {
+    const nlohmann::json& metrics = *m;
+    const bool go_to = metrics.value("task", std::string()) == "go_to";
+    std::string task = metrics["success"].get<bool>() ? (go_to ? "goal reached" : "home pose held or regained")
+                                                      : (go_to ? "goal not reached" : "home pose not regained");
+    if (go_to && metrics.contains("time_to_goal_s") && metrics["time_to_goal_s"].is_number())
+      task += fmt::format(" at {:.1f} s", metrics["time_to_goal_s"].get<double>());
+    fmt::print("  task: {}   avoid-resume cycles: {}\n", task, metrics.value("avoidance_episodes", 0));
+  }
   if (args.record) fmt::print("  sensor recording: {}\n", args.record->string());
   if (mcap) fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
   fmt::print("  summary: {}\n", r.summary_path.string());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "planning/homotopy_detours.hpp"
 #include "planning/teb_obstacle_term.hpp"
@@ -154,13 +155,13 @@ double TimedElasticBand::selection_cost(const TebBand& band, const TebScene& sce
   return band.total_time() + config_.selection_obst_cost_scale * violation;
 }
 
-Command TimedElasticBand::braking(const Command& velocity) const {
+Command TimedElasticBand::braking(const Command& previous) const {
   const double h = config_.control_period;
-  return {approach(velocity.vx, 0.0, config_.acc_lim_x * h), approach(velocity.vy, 0.0, config_.acc_lim_y * h),
-          approach(velocity.wz, 0.0, config_.acc_lim_theta * h)};
+  return {approach(previous.vx, 0.0, config_.acc_lim_x * h), approach(previous.vy, 0.0, config_.acc_lim_y * h),
+          approach(previous.wz, 0.0, config_.acc_lim_theta * h)};
 }
 
-Command TimedElasticBand::command_from(const TebBand& band, const Command& velocity) const {
+Command TimedElasticBand::command_from(const TebBand& band, const Command& previous) const {
   const TebConfig& c = config_;
   const Command v = band.segment_velocity(0);
   const double h = c.control_period;
@@ -169,9 +170,9 @@ Command TimedElasticBand::command_from(const TebBand& band, const Command& veloc
               omni ? std::clamp(v.vy, -c.max_vel_y, c.max_vel_y) : 0.0,
               std::clamp(v.wz, -c.max_vel_theta, c.max_vel_theta)};
   // The band's start term keeps this within the limits softly; a hard clip makes sure.
-  cmd.vx = approach(velocity.vx, cmd.vx, c.acc_lim_x * h);
-  cmd.vy = approach(omni ? velocity.vy : 0.0, cmd.vy, c.acc_lim_y * h);
-  cmd.wz = approach(velocity.wz, cmd.wz, c.acc_lim_theta * h);
+  cmd.vx = approach(previous.vx, cmd.vx, c.acc_lim_x * h);
+  cmd.vy = approach(omni ? previous.vy : 0.0, cmd.vy, c.acc_lim_y * h);
+  cmd.wz = approach(previous.wz, cmd.wz, c.acc_lim_theta * h);
   return cmd;
 }
 
@@ -181,7 +182,10 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
     band_.reset();
     result.status = status;
     result.message = std::move(message);
-    result.command = finite(request.velocity) ? braking(request.velocity) : Command{};
+    const std::optional<Command> previous = std::exchange(last_command_, std::nullopt);
+    if (previous) result.command = braking(*previous);
+    else if (finite(request.velocity)) result.command = braking(request.velocity);
+    last_command_ = result.command;
     return result;
   };
   if (!std::isfinite(request.now) || !finite(request.start) || !finite(request.goal) || !finite(request.velocity))
@@ -289,7 +293,8 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
   result.switched_class = best > 0;
   band_ = std::move(bands[static_cast<size_t>(best)]);
   result.status = TebResult::Status::kOk;
-  result.command = command_from(*band_, request.velocity);
+  result.command = command_from(*band_, last_command_.value_or(request.velocity));
+  last_command_ = result.command;
   return result;
 }
 

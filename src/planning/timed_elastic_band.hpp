@@ -68,7 +68,12 @@ class TimedElasticBand {
 
   /// The band the last plan() chose; nullptr before any and after a fallback.
   const TebBand* band() const { return band_ ? &*band_ : nullptr; }
-  void clear() { band_.reset(); }
+  /// Drops the band and the command history (after a stop, the next command ramps from the
+  /// measured velocity again).
+  void clear() {
+    band_.reset();
+    last_command_.reset();
+  }
   const TebConfig& config() const { return config_; }
 
  private:
@@ -80,14 +85,21 @@ class TimedElasticBand {
   bool feasible(const TebBand& band, const TebScene& scene) const;
   /// Total time plus selection_obst_cost_scale times the squared clearance violations.
   double selection_cost(const TebBand& band, const TebScene& scene) const;
-  Command command_from(const TebBand& band, const Command& velocity) const;
-  /// From `velocity` toward zero as fast as the acceleration limits allow in one period.
-  Command braking(const Command& velocity) const;
+  /// The band's first segment, within the velocity limits and an acceleration limit's step of
+  /// `previous` (the last command, else the measured velocity).
+  Command command_from(const TebBand& band, const Command& previous) const;
+  /// From `previous` toward zero as fast as the acceleration limits allow in one period.
+  Command braking(const Command& previous) const;
 
   TebConfig config_;
   teb::Kinematics model_;
   std::optional<TebBand> band_;
   std::optional<Time> last_now_;
+  /// The command of the last plan(). Its change, not the change from the measured velocity, is
+  /// what the acceleration limits bound: a base lags its command (the Go1 by ~0.2 s), and a
+  /// step bounded from the lagging measurement got about 40 % of the limit, so the robot took
+  /// 2 s to stop from 0.8 m/s instead of 0.8 s.
+  std::optional<Command> last_command_;
 };
 
 }  // namespace stepaside::planning

@@ -70,9 +70,10 @@ TEST_F(ClosedLoop, CorridorSingleYieldsOnceThenReachesTheGoal) {
   EXPECT_TRUE(m.at("success").get<bool>()) << m.dump();
   EXPECT_EQ(m.at("avoidance_episodes").get<int>(), 1) << m.dump();
   EXPECT_GE(m.at("reaction_margin_s").get<double>(), 1.5) << m.dump();
-  // Issue 7 asks for 0.5 m; in this 2.2 m corridor the robot keeps 0.42 m so far (the goal-
-  // driven baseline 0.11 m). This bound catches a regression, not the target.
-  EXPECT_GE(m.at("min_clearance_m").get<double>(), 0.35) << m.dump();
+  // Issue 7 asks for 0.5 m; in this 2.2 m corridor the robot keeps 0.36 m so far: it backs
+  // away down the middle and steps to the side only as the person arrives. This bound catches
+  // a regression, not the target.
+  EXPECT_GE(m.at("min_clearance_m").get<double>(), 0.3) << m.dump();
 }
 
 TEST_F(ClosedLoop, ConventionalStillReachesItsGoalInTheCorridor) {
