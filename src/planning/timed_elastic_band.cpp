@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 #include "planning/homotopy_detours.hpp"
 #include "planning/teb_obstacle_term.hpp"
@@ -182,9 +181,8 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
     band_.reset();
     result.status = status;
     result.message = std::move(message);
-    const std::optional<Command> previous = std::exchange(last_command_, std::nullopt);
-    if (previous) result.command = braking(*previous);
-    else if (finite(request.velocity)) result.command = braking(request.velocity);
+    const Command previous = last_command_.value_or(request.velocity);
+    result.command = finite(previous) ? braking(previous) : Command{};
     last_command_ = result.command;
     return result;
   };
