@@ -31,6 +31,7 @@ struct EvalPredictionArgs {
   std::optional<std::filesystem::path> config;
   int observed = 8;
   int predicted = 12;
+  bool no_calibration = false;
 };
 
 void run_eval_prediction(const EvalPredictionArgs& args) {
@@ -39,11 +40,8 @@ void run_eval_prediction(const EvalPredictionArgs& args) {
   options.seconds_per_frame = args.period;
   options.out_dir = args.out;
   options.protocol = {args.observed, args.predicted};
-  if (args.config) {
-    prediction::PredictorConfig config;
-    formats::read_config(formats::YamlNode::load_file(*args.config), config);
-    options.motion = config.motion;
-  }
+  options.calibrate = !args.no_calibration;
+  if (args.config) formats::read_config(formats::YamlNode::load_file(*args.config), options.prediction);
   const eval::PredictionEvalResult r = eval::run_prediction_eval(options);
   const auto& s = r.summary;
   std::vector<double> coverage, walking, slow;
@@ -59,6 +57,10 @@ void run_eval_prediction(const EvalPredictionArgs& args) {
   };
   fmt::print("{}: {} trajectories, {} observed + {} predicted steps of {:.3f} s\n", args.data.string(),
              s["trajectories"].get<std::size_t>(), args.observed, args.predicted, s["step_s"].get<double>());
+  if (!s["noise_calibration"].is_null())
+    fmt::print("  noise calibrated on the observed steps: process_noise {:.4f} m^2/s^3, measurement_noise {:.4f} m\n",
+               s["noise_calibration"]["process_noise"].get<double>(),
+               s["noise_calibration"]["measurement_noise"].get<double>());
   fmt::print("  EKF  ADE {:.3f} m  FDE {:.3f} m   coverage_95 {:.3f} (per step {})\n", s["ade_m"].get<double>(),
              s["fde_m"].get<double>(), s["coverage_95"].get<double>(), range(coverage));
   fmt::print("       per step: walking ({} trajectories) {}, slow {}\n", s["walking_trajectories"].get<std::size_t>(),
@@ -86,8 +88,12 @@ void add_eval_prediction_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
   cmd->add_option("--config", args->config,
-                  "YAML with prediction settings (motion: process_noise, measurement_noise, ...) to override")
+                  "YAML with prediction settings (velocity_deviation, motion: ...) to override; the calibration still replaces "
+                  "motion.process_noise and motion.measurement_noise unless --no-calibration")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-calibration", args->no_calibration,
+               "Run the configured process and measurement noise as they are, instead of calibrating them on the "
+               "file's observed steps (method of moments, docs/prediction.md)");
   cmd->add_option("--observed", args->observed, "Observed steps per trajectory")->capture_default_str()->check(CLI::Range(2, 1000));
   cmd->add_option("--predicted", args->predicted, "Predicted steps per trajectory")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->callback([args] { run_eval_prediction(*args); });

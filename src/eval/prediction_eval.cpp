@@ -45,34 +45,73 @@ std::vector<PredictionWindow> cut_windows(const std::vector<formats::PedestrianT
   return windows;
 }
 
+NoiseCalibration calibrate_noise(const std::vector<PredictionWindow>& windows, const PredictionProtocol& protocol) {
+  const std::size_t n_obs = static_cast<std::size_t>(protocol.observed_steps);
+  if (n_obs < 4) throw std::invalid_argument("noise calibration needs >= 4 observed steps");
+  double dt = 0.0, sum_sq = 0.0, sum_lag1 = 0.0;
+  std::size_t n_sq = 0, n_lag1 = 0;
+  for (const auto& w : windows) {
+    if (w.t.size() < n_obs || w.positions.size() < n_obs)
+      throw std::invalid_argument("prediction window of person " + std::to_string(w.person_id) +
+                                  " has fewer than the observed points");
+    for (std::size_t i = 1; i < n_obs; ++i) {
+      const double step = w.t[i] - w.t[i - 1];
+      if (dt == 0.0) dt = step;
+      if (!(std::abs(step - dt) <= 1e-9 * dt))
+        throw std::invalid_argument("noise calibration needs one time step for every window");
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      double previous = 0.0;
+      for (std::size_t i = 1; i + 1 < n_obs; ++i) {
+        const double d = w.positions[i + 1][axis] - 2.0 * w.positions[i][axis] + w.positions[i - 1][axis];
+        sum_sq += d * d;
+        ++n_sq;
+        if (i > 1) {
+          sum_lag1 += d * previous;
+          ++n_lag1;
+        }
+        previous = d;
+      }
+    }
+  }
+  if (n_lag1 == 0) throw std::invalid_argument("noise calibration needs at least one window");
+  const double var = sum_sq / static_cast<double>(n_sq), lag1 = sum_lag1 / static_cast<double>(n_lag1);
+  if (!std::isfinite(var) || !std::isfinite(lag1) || !(dt > 0.0))
+    throw std::invalid_argument("noise calibration needs finite positions and increasing times");
+  // var = A + 6 R and lag1 = A / 4 - 4 R with A = (2/3) q dt^3, R = r^2: var / 4 - lag1 = 5.5 R.
+  const double r_min = kMinCalibratedMeasurementNoise;
+  const double R = std::max((var / 4.0 - lag1) / 5.5, r_min * r_min);
+  const double A = std::max(var - 6.0 * R, 0.0);
+  return {1.5 * A / (dt * dt * dt), std::sqrt(R), n_sq};
+}
+
 PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windows,
-                                      const perception::ConstantVelocityConfig& config,
+                                      const prediction::PredictorConfig& config,
                                       const PredictionProtocol& protocol) {
   const int n_obs = protocol.observed_steps, n_pred = protocol.predicted_steps;
   const std::size_t length = static_cast<std::size_t>(n_obs + n_pred);
   if (n_obs < 2 || n_pred < 1) throw std::invalid_argument("protocol needs >= 2 observed and >= 1 predicted steps");
-  perception::validate(config);
+  const prediction::Predictor validated(config);  // throws for a config that cannot work
   PredictionMetrics m;
   m.ekf_error_m.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.cv_error_m.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.coverage_95.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.coverage_95_walking.assign(static_cast<std::size_t>(n_pred), 0.0);
   m.coverage_95_slow.assign(static_cast<std::size_t>(n_pred), 0.0);
-  const Eigen::Matrix2d R = config.measurement_noise * config.measurement_noise * Eigen::Matrix2d::Identity();
   for (const auto& w : windows) {
     if (w.t.size() != length || w.positions.size() != length)
       throw std::invalid_argument("prediction window of person " + std::to_string(w.person_id) +
                                   " does not have observed + predicted points");
-    perception::ConstantVelocityEkf ekf(config, w.t[0], w.positions[0], R);
-    for (int i = 1; i < n_obs; ++i) ekf.update(w.t[i], w.positions[i], R);
-    const bool walking = ekf.velocity().norm() > kWalkingSpeed;
+    prediction::Predictor predictor(config);
+    for (int i = 0; i < n_obs; ++i) predictor.update(w.person_id, w.t[i], w.positions[i]);
+    const bool walking = predictor.find(w.person_id)->velocity().norm() > kWalkingSpeed;
     m.walking_windows += walking ? 1 : 0;
     const Eigen::Vector2d& last = w.positions[n_obs - 1];
     const Eigen::Vector2d cv_velocity = (last - w.positions[n_obs - 2]) / (w.t[n_obs - 1] - w.t[n_obs - 2]);
     for (int k = 0; k < n_pred; ++k) {
       const std::size_t i = static_cast<std::size_t>(n_obs + k);
       const std::size_t ks = static_cast<std::size_t>(k);
-      const perception::PositionPrediction pred = ekf.predict(w.t[i]);
+      const prediction::PositionPrediction pred = *predictor.predict(w.person_id, w.t[i]);
       const Eigen::Vector2d e = w.positions[i] - pred.mean;
       m.ekf_error_m[ks] += e.norm();
       const double inside = e.dot(pred.covariance.ldlt().solve(e)) <= kChiSquare2Dof95 ? 1.0 : 0.0;
@@ -109,7 +148,14 @@ struct JsonWriter {
   nlohmann::json& out;
   template <class T>
   void operator()(std::string_view key, T& value, std::string_view) {
-    out[std::string(key)] = value;
+    if constexpr (requires(JsonWriter& w) { value.visit(w); }) {
+      nlohmann::json nested;
+      JsonWriter writer{nested};
+      value.visit(writer);
+      out[std::string(key)] = nested;
+    } else {
+      out[std::string(key)] = value;
+    }
   }
 };
 
@@ -126,7 +172,17 @@ PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options) {
     throw std::invalid_argument(options.data.string() + ": no person has " +
                                 std::to_string(options.protocol.observed_steps + options.protocol.predicted_steps) +
                                 " consecutive rows " + std::to_string(frame_step) + " frames apart");
-  const PredictionMetrics m = evaluate_prediction(windows, options.motion, options.protocol);
+  prediction::PredictorConfig config = options.prediction;
+  nlohmann::json calibration;  // null when the configured noise is run as it is
+  if (options.calibrate) {
+    const NoiseCalibration c = calibrate_noise(windows, options.protocol);
+    config.motion.process_noise = c.process_noise;
+    config.motion.measurement_noise = c.measurement_noise;
+    calibration = {{"process_noise", c.process_noise},
+                   {"measurement_noise", c.measurement_noise},
+                   {"second_differences", c.second_differences}};
+  }
+  const PredictionMetrics m = evaluate_prediction(windows, config, options.protocol);
 
   nlohmann::json j;
   j["data"] = options.data.string();
@@ -139,11 +195,11 @@ PredictionEvalResult run_prediction_eval(const PredictionEvalOptions& options) {
   j["walking_trajectories"] = m.walking_windows;
   j["walking_speed_mps"] = kWalkingSpeed;
   j["people"] = tracks.size();
-  nlohmann::json motion;
-  JsonWriter writer{motion};
-  perception::ConstantVelocityConfig config = options.motion;
+  nlohmann::json run_config;
+  JsonWriter writer{run_config};
   config.visit(writer);
-  j["ekf_config"] = motion;
+  j["ekf_config"] = run_config;
+  j["noise_calibration"] = calibration;
   j["ade_m"] = m.ekf_ade_m;
   j["fde_m"] = m.ekf_fde_m;
   j["coverage_95"] = m.coverage_95_overall;

@@ -5,6 +5,11 @@
 // displacement repeated), and the calibration of the EKF's covariance (coverage of the 95%
 // ellipse). Writes prediction.json.
 //
+// The filter is the Predictor the pipeline runs. Its noise is calibrated on the recording
+// first (calibrate_noise): the annotation noise is a property of how each file was made
+// (ETH re-interpolated, Zara01 spline-smooth), as a sensor's noise is, and no single value
+// serves all of them (docs/prediction.md).
+//
 // Windows: every run of observed + predicted consecutive rows of one person, rows exactly one
 // frame step apart, starting at every row (stride 1, as Social-GAN's loader). Unlike that
 // loader, a window does not need a second person in the scene.
@@ -18,7 +23,7 @@
 
 #include "core/time.hpp"
 #include "formats/pedestrian_trajectories.hpp"
-#include "perception/constant_velocity_ekf.hpp"
+#include "prediction/predictor.hpp"
 
 namespace stepaside::eval {
 
@@ -65,14 +70,34 @@ struct PredictionMetrics {
 
 /// Runs both predictors on every window (each window needs observed + predicted points).
 PredictionMetrics evaluate_prediction(const std::vector<PredictionWindow>& windows,
-                                      const perception::ConstantVelocityConfig& config,
+                                      const prediction::PredictorConfig& config,
                                       const PredictionProtocol& protocol = {});
+
+/// m: the calibrated measurement noise is at least this (the filter needs r > 0).
+inline constexpr double kMinCalibratedMeasurementNoise = 0.001;
+
+/// A recording's noise, measured on the observed part of its windows only.
+struct NoiseCalibration {
+  double process_noise = 0.0;      ///< q, m^2/s^3 (the EKF's white-noise acceleration density)
+  double measurement_noise = 0.0;  ///< r, m (at least kMinCalibratedMeasurementNoise)
+  std::size_t second_differences = 0;  ///< how many it rests on (both axes)
+};
+
+/// Method of moments on the second differences d_i = z_(i+1) - 2 z_i + z_(i-1) of the observed
+/// positions, pooled over windows and axes. Under the EKF's model (white-noise acceleration of
+/// density q, measurement noise r, step dt) Var d = (2/3) q dt^3 + 6 r^2 and Cov(d_i, d_(i+1)) =
+/// q dt^3 / 6 - 4 r^2; the two are solved for q and r. The future part of a window is never
+/// read. Throws std::invalid_argument when the windows do not share one time step or have
+/// fewer than 4 observed points (no lag-1 pair).
+NoiseCalibration calibrate_noise(const std::vector<PredictionWindow>& windows, const PredictionProtocol& protocol = {});
 
 struct PredictionEvalOptions {
   std::filesystem::path data;       ///< a pedestrian file (formats/pedestrian_trajectories.hpp)
   double seconds_per_frame = 0.04;  ///< 0.4 s per 10 frames: Hotel, Zara; ETH is 0.4 s per 6
   std::filesystem::path out_dir;
-  perception::ConstantVelocityConfig motion;
+  prediction::PredictorConfig prediction;
+  /// Replace prediction.motion's process_noise and measurement_noise by calibrate_noise().
+  bool calibrate = true;
   PredictionProtocol protocol;
 };
 

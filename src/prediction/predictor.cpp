@@ -21,6 +21,8 @@ const char* to_string(UpdateStatus status) {
 Predictor::Predictor(const PredictorConfig& config) : config_(config) {
   const ConstantVelocityConfig& m = config.motion;
   validate(m);
+  if (!std::isfinite(config.velocity_deviation) || !(config.velocity_deviation >= 0.0))
+    throw std::invalid_argument("prediction: velocity_deviation must be >= 0");
   if (!std::isfinite(config.horizon) || !(config.horizon >= 0.0) || !std::isfinite(config.horizon_step) ||
       !(config.horizon_step > 0.0))
     throw std::invalid_argument("prediction: horizon must be >= 0 and horizon_step > 0");
@@ -62,7 +64,14 @@ const ConstantVelocityEkf* Predictor::checked(TrackId id, Time t) const {
 std::optional<PositionPrediction> Predictor::predict(TrackId id, Time t) const {
   const ConstantVelocityEkf* track = checked(id, t);
   if (track == nullptr) return std::nullopt;
-  return track->predict(t);
+  return with_velocity_deviation(*track, t);
+}
+
+PositionPrediction Predictor::with_velocity_deviation(const ConstantVelocityEkf& track, Time t) const {
+  PositionPrediction p = track.predict(t);
+  const double sigma = config_.velocity_deviation * (t - track.time()) * track.velocity().norm();
+  p.covariance.diagonal().array() += sigma * sigma;
+  return p;
 }
 
 std::vector<PositionPrediction> Predictor::predict_horizon(TrackId id, Time t_now) const {
@@ -71,7 +80,8 @@ std::vector<PositionPrediction> Predictor::predict_horizon(TrackId id, Time t_no
   if (track == nullptr) return samples;
   const long n = std::lround(config_.horizon / config_.horizon_step);
   samples.reserve(static_cast<std::size_t>(n));
-  for (long k = 1; k <= n; ++k) samples.push_back(track->predict(t_now + static_cast<double>(k) * config_.horizon_step));
+  for (long k = 1; k <= n; ++k)
+    samples.push_back(with_velocity_deviation(*track, t_now + static_cast<double>(k) * config_.horizon_step));
   return samples;
 }
 

@@ -30,12 +30,22 @@ using TrackId = std::int64_t;
 
 struct PredictorConfig {
   ConstantVelocityConfig motion;
+  // A prediction h seconds ahead adds (c h |v|)^2 I to the filter's covariance, v the
+  // estimated velocity: the person keeps a velocity that differs from today's by a relative
+  // deviation of standard deviation c for the whole horizon (a turn or a change of pace that
+  // lasts, which the white-noise acceleration's t^3 growth averages away). Fitted by maximum
+  // likelihood on Hotel with its calibrated noise, checked on ETH and Zara01
+  // (docs/prediction.md). It is in units of the speed, so it holds whatever the frame period.
+  double velocity_deviation = 0.05;  ///< c, dimensionless
   double horizon = 3.0;        ///< s
   double horizon_step = 0.1;   ///< s, one LiDAR frame
 
   template <class V>
   void visit(V& v) {
     v("motion", motion, "the per-person constant-velocity EKF");
+    v("velocity_deviation", velocity_deviation,
+      "standard deviation of a lasting change of velocity over the horizon, relative to the speed "
+      "(covariance + (c h |v|)^2 at h s ahead)");
     v("horizon", horizon, "how far ahead predict_horizon() looks, s");
     v("horizon_step", horizon_step, "time between the samples of predict_horizon(), s");
   }
@@ -53,7 +63,8 @@ inline bool accepted(UpdateStatus s) { return s == UpdateStatus::kStarted || s =
 
 class Predictor {
  public:
-  /// Throws std::invalid_argument for a config that cannot work (negative noise, horizon_step <= 0).
+  /// Throws std::invalid_argument for a config that cannot work (negative noise or
+  /// velocity_deviation, horizon_step <= 0).
   explicit Predictor(const PredictorConfig& config = {});
 
   /// Fuses a position measurement of a track (m, at time t), starting the track if it is new.
@@ -62,13 +73,16 @@ class Predictor {
   UpdateStatus update(TrackId id, Time t, const Eigen::Vector2d& position,
                       const std::optional<Eigen::Matrix2d>& covariance = std::nullopt);
 
-  /// Position and covariance of a track at t; nullopt for an unknown track.
+  /// Position and covariance of a track at t: the filter's constant-velocity prediction with
+  /// the lasting velocity deviation added (PredictorConfig::velocity_deviation); nullopt for
+  /// an unknown track.
   std::optional<PositionPrediction> predict(TrackId id, Time t) const;
   /// Samples at t_now + k * horizon_step for k = 1 .. round(horizon / horizon_step); empty for
   /// an unknown track.
   std::vector<PositionPrediction> predict_horizon(TrackId id, Time t_now) const;
 
-  /// The track's filter (its state and covariance at its last measurement), or nullptr.
+  /// The track's filter (its state and covariance at its last measurement), or nullptr. Its
+  /// own predict() leaves out the velocity deviation: use Predictor::predict.
   const ConstantVelocityEkf* find(TrackId id) const;
   /// Forgets a track; false if it was unknown.
   bool drop(TrackId id);
@@ -78,6 +92,8 @@ class Predictor {
  private:
   /// The track (nullptr if unknown); throws if t is not a valid query time for it.
   const ConstantVelocityEkf* checked(TrackId id, Time t) const;
+  /// The filter's prediction at t >= its time, plus (c (t - time) |v|)^2 on each axis.
+  PositionPrediction with_velocity_deviation(const ConstantVelocityEkf& track, Time t) const;
 
   PredictorConfig config_;
   Eigen::Matrix2d default_measurement_covariance_;

@@ -113,6 +113,46 @@ TEST(Predictor, RejectsConfigsThatCannotWork) {
   config = {};
   config.motion.process_noise = kNaN;
   EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.velocity_deviation = -0.1;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config.velocity_deviation = kNaN;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+}
+
+// The lasting velocity deviation widens a walker's ellipse by c h |v| on each axis, on top of
+// the filter's own prediction, and leaves a person who stands where the filter put them.
+TEST(Predictor, VelocityDeviationGrowsWithSpeedAndHorizon) {
+  PredictorConfig config;
+  config.velocity_deviation = 0.1;
+  Predictor predictor(config);
+  for (int k = 0; k <= 20; ++k) {
+    predictor.update(1, 0.1 * k, Eigen::Vector2d(1.5 * 0.1 * k, 0.0));  // walks at 1.5 m/s
+    predictor.update(2, 0.1 * k, Eigen::Vector2d(4.0, 1.0));              // stands
+  }
+  for (const double h : {1.0, 3.0}) {
+    const double t = 2.0 + h;
+    const PositionPrediction walker = *predictor.predict(1, t);
+    const PositionPrediction walker_filter = predictor.find(1)->predict(t);
+    const double speed = predictor.find(1)->velocity().norm();
+    EXPECT_NEAR(speed, 1.5, 0.05);
+    const double added = std::pow(0.1 * h * speed, 2);
+    EXPECT_NEAR(walker.covariance(0, 0) - walker_filter.covariance(0, 0), added, 1e-12);
+    EXPECT_NEAR(walker.covariance(1, 1) - walker_filter.covariance(1, 1), added, 1e-12);
+    EXPECT_NEAR(walker.covariance(0, 1), walker_filter.covariance(0, 1), 1e-12);
+    EXPECT_EQ(walker.mean, walker_filter.mean);  // the mean stays constant velocity
+    const PositionPrediction stander = *predictor.predict(2, t);
+    EXPECT_NEAR(stander.covariance(0, 0), predictor.find(2)->predict(t).covariance(0, 0), 1e-6);
+  }
+  // The horizon samples carry it too.
+  const auto samples = predictor.predict_horizon(1, 2.0);
+  ASSERT_EQ(samples.size(), 30u);
+  EXPECT_NEAR(samples.back().covariance(0, 0), predictor.predict(1, 5.0)->covariance(0, 0), 1e-12);
+  // Off, the filter's prediction is returned as it is.
+  config.velocity_deviation = 0.0;
+  Predictor off(config);
+  for (int k = 0; k <= 20; ++k) off.update(1, 0.1 * k, Eigen::Vector2d(1.5 * 0.1 * k, 0.0));
+  EXPECT_EQ(off.predict(1, 5.0)->covariance, off.find(1)->predict(5.0).covariance);
 }
 
 }  // namespace
