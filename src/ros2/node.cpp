@@ -18,6 +18,10 @@ namespace stepaside::ros2 {
 namespace {
 
 constexpr double kStandardGravity = 9.80665;
+// With `clock: sensor` a cycle due at t runs on the first stamp within this of t: stamps are
+// quantised to ns and a simulator's periods are summed in floating point, so the stamp that
+// completes a period may fall a hair short of it (and would otherwise skip a whole period).
+constexpr double kCycleStampTolerance = 1e-3;  // s
 
 using Clock = std::chrono::steady_clock;
 
@@ -36,6 +40,7 @@ void validate(const Ros2NodeConfig& c) {
     fail("lidar_format", fmt::format("'{}' is not pointcloud2 or livox_custom", c.lidar_format));
   if (!(c.control_rate > 0.0 && c.control_rate <= 1000.0)) fail("control_rate", "must be in (0, 1000] Hz");
   if (c.clock != "sensor" && c.clock != "system") fail("clock", fmt::format("'{}' is not sensor or system", c.clock));
+  if (!(c.sensor_silence_timeout > 0.0)) fail("sensor_silence_timeout", "must be > 0 s");
   if (!c.goal.empty() && c.goal.size() != 3) fail("goal", "must be [x, y, yaw] or empty");
   for (const std::string* topic : {&c.lidar_topic, &c.imu_topic, &c.goal_topic, &c.cmd_vel_topic,
                                    &c.odometry_out_topic, &c.markers_topic, &c.avoidance_point_topic, &c.state_topic})
@@ -61,12 +66,20 @@ struct Ros2Node::Impl {
   WaitSet waitset;
   pipeline::Pipeline pipeline;
 
+  /// A sensor stream as the wall-clock watchdog sees it: when its last usable message came.
+  struct Arrivals {
+    const char* name;
+    std::optional<Clock::time_point> last;
+  };
+
   double accel_scale;
   std::optional<double> epoch;           ///< absolute s of relative time 0
   std::optional<double> newest_stamp;    ///< relative s (sensor clock)
-  Clock::time_point newest_stamp_wall{};
   double last_cycle_t = -std::numeric_limits<double>::infinity();
-  Clock::time_point next_cycle = Clock::now();
+  double next_cycle_t = -std::numeric_limits<double>::infinity();  ///< sensor clock: next cycle due
+  Clock::time_point next_tick = Clock::now();  ///< wall: next control period (system clock, watchdog)
+  Arrivals lidar_arrivals{"lidar", {}}, imu_arrivals{"imu", {}}, odometry_arrivals{"odometry", {}};
+  std::optional<Clock::time_point> last_arrival;  ///< of any sensor message
   std::optional<Pose2> goal;
   bool task_set = false;
   std::string last_stop_reason = "(start)";
@@ -118,22 +131,53 @@ struct Ros2Node::Impl {
     if (logged.insert(kind).second) spdlog::warn("node: dropping {} ({}); further ones are only counted", kind, why);
   }
 
-  /// A sensor stamp (absolute s) in the node's time, feeding the sensor clock; nullopt if unusable.
-  std::optional<double> relative(double stamp_abs) {
+  /// A usable sensor message of `stream`, stamped `stamp_abs` (absolute s): its time in the
+  /// node's clock (feeding the sensor clock), or nullopt for a stamp that cannot be one.
+  std::optional<double> arrived(Arrivals& stream, double stamp_abs) {
     if (!std::isfinite(stamp_abs) || stamp_abs < 0.0) return std::nullopt;
     if (!epoch) epoch = std::floor(stamp_abs);
     const double t = stamp_abs - *epoch;
-    if (config.clock == "sensor" && (!newest_stamp || t > *newest_stamp)) {
-      newest_stamp = t;
-      newest_stamp_wall = Clock::now();
-    }
+    if (!newest_stamp || t > *newest_stamp) newest_stamp = t;
+    stream.last = last_arrival = Clock::now();
     return t;
   }
 
-  std::optional<double> now() const {
-    if (config.clock == "system") return system_now() - *epoch;
-    if (!newest_stamp) return std::nullopt;
-    return *newest_stamp + std::chrono::duration<double>(Clock::now() - newest_stamp_wall).count();
+  /// Why the robot must hold still at wall time `wall` because no sensor message has arrived
+  /// for sensor_silence_timeout (naming each stream's silence), or nullopt.
+  std::optional<std::string> silence(Clock::time_point wall) const {
+    const auto seconds = [&](Clock::time_point since) { return std::chrono::duration<double>(wall - since).count(); };
+    if (!last_arrival || seconds(*last_arrival) <= config.sensor_silence_timeout) return std::nullopt;
+    std::string streams;
+    for (const Arrivals* a : {&lidar_arrivals, &imu_arrivals, &odometry_arrivals}) {
+      if (a == &odometry_arrivals && !odometry_in) continue;
+      streams += fmt::format("{}{} {}", streams.empty() ? "" : ", ", a->name,
+                             a->last ? fmt::format("{:.2f} s", seconds(*a->last)) : std::string("never"));
+    }
+    return fmt::format("sensors silent (no message for {:.2f} s of wall time, limit {:.2f} s; {}): stopped",
+                       seconds(*last_arrival), config.sensor_silence_timeout, streams);
+  }
+
+  /// Logs a change of the stop reason (empty: moving), once per kind of reason: the figures in
+  /// parentheses ("lidar stale (0.40 s since ...)") change every cycle of the same stop.
+  void note_stop_reason(const std::string& reason, const std::string& when) {
+    const auto kind = [](const std::string& r) { return r.substr(0, r.find(" (")); };
+    if (kind(reason) == kind(last_stop_reason)) return;
+    if (!reason.empty())
+      spdlog::warn("node: {}: stopping: {}", when, reason);
+    else if (last_stop_reason != "(start)")
+      spdlog::info("node: {}: moving again", when);
+    last_stop_reason = reason;
+  }
+
+  /// The wall-clock watchdog's stop: a zero twist and the state with the reason, no cycle (the
+  /// sensor clock has nothing new to run the Pipeline on).
+  void hold(NodeStats& stats, const std::string& reason) {
+    ++stats.silence_stops;
+    cmd_out.write(to_dds(Command{}));
+    note_stop_reason(reason, "wall-clock watchdog");
+    std::string state = std::string(behavior::to_string(pipeline.diagnostics().state)) + ": stopped: " + reason;
+    std_msgs_msg_dds__String_ s{state.data()};
+    state_out.write(s);
   }
 
   template <class F>
@@ -144,7 +188,7 @@ struct Ros2Node::Impl {
   }
 
   void push_frame(NodeStats& stats, PointFrame frame, std::size_t dropped) {
-    const auto t = relative(frame.stamp);
+    const auto t = arrived(lidar_arrivals, frame.stamp);
     if (!t) return reject(stats, "LiDAR frame with a bad stamp", fmt::format("stamp {}", frame.stamp));
     frame.stamp = *t;
     stats.dropped_points += dropped;
@@ -171,7 +215,7 @@ struct Ros2Node::Impl {
       });
     imu_in.take([&](const sensor_msgs_msg_dds__Imu_& m) {
       auto s = imu_from_dds(m, accel_scale);
-      const auto t = s ? relative(s->stamp) : std::nullopt;
+      const auto t = s ? arrived(imu_arrivals, s->stamp) : std::nullopt;
       if (!t) return reject(stats, "Imu message", "non-finite reading or bad stamp");
       s->stamp = *t;
       ++stats.imu_samples;
@@ -180,7 +224,7 @@ struct Ros2Node::Impl {
     if (odometry_in)
       odometry_in->take([&](const nav_msgs_msg_dds__Odometry_& m) {
         auto o = odometry_from_dds(m);
-        const auto t = o ? relative(o->t) : std::nullopt;
+        const auto t = o ? arrived(odometry_arrivals, o->t) : std::nullopt;
         if (!t) return reject(stats, "Odometry message", "non-finite pose or twist, or bad stamp");
         o->t = *t;
         ++stats.odometry;
@@ -211,13 +255,7 @@ struct Ros2Node::Impl {
     ++stats.cycles;
     const pipeline::CycleDiagnostics& d = pipeline.diagnostics();
     cmd_out.write(to_dds(cmd));
-    if (d.stop_reason != last_stop_reason) {
-      if (!d.stop_reason.empty())
-        spdlog::warn("node: t={:.2f} s: stopping: {}", t, d.stop_reason);
-      else if (last_stop_reason != "(start)")
-        spdlog::info("node: t={:.2f} s: moving again", t);
-      last_stop_reason = d.stop_reason;
-    }
+    note_stop_reason(d.stop_reason, fmt::format("t={:.2f} s", t));
     const double t_abs = t + *epoch;
     const Pose3 pose = Pose3::from_pose2(d.robot);
     odometry_out.write(to_dds_odometry(pose, d.command, t_abs, config.map_frame.c_str(), config.base_frame.c_str()));
@@ -242,31 +280,45 @@ const pipeline::Pipeline& Ros2Node::pipeline() const { return impl_->pipeline; }
 
 void Ros2Node::spin_once(std::chrono::milliseconds max_wait) {
   Impl& n = *impl_;
-  const auto until = std::min(n.next_cycle, Clock::now() + max_wait);
+  const auto until = std::min(n.next_tick, Clock::now() + max_wait);
   n.waitset.wait(std::max(Clock::duration::zero(), until - Clock::now()));
   const auto start = Clock::now();
   n.pipeline_ms = 0.0;
   n.take_all(stats_);
-  bool cycled = false;
-  if (Clock::now() >= n.next_cycle) {
-    const auto period =
-        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / n.config.control_rate));
-    n.next_cycle += period;
-    if (n.next_cycle < Clock::now()) n.next_cycle = Clock::now() + period;  // overran: do not burst
-    if (const auto t = n.now()) {
-      // Time never goes backwards for the Pipeline (the sensor clock may jump back by wall jitter).
-      const double tc = std::max(*t, n.last_cycle_t + 1e-6);
-      n.last_cycle_t = tc;
-      n.cycle(stats_, tc);
-      cycled = true;
-    } else {
-      // Nothing received yet: hold still, say so once.
-      n.cmd_out.write(to_dds(Command{}));
-      if (n.logged.insert("waiting").second) spdlog::info("node: waiting for the first sensor message");
+  const double period = 1.0 / n.config.control_rate;
+  const auto wall = Clock::now();
+  const bool tick = wall >= n.next_tick;
+  if (tick) {
+    const auto wall_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    n.next_tick += wall_period;
+    if (n.next_tick < wall) n.next_tick = wall + wall_period;  // overran: do not burst
+  }
+  std::optional<double> cycle_t;
+  if (!n.last_arrival) {
+    // Nothing received yet: hold still, say so once.
+    if (tick) n.cmd_out.write(to_dds(Command{}));
+    if (tick && n.logged.insert("waiting").second) spdlog::info("node: waiting for the first sensor message");
+  } else if (const auto why = n.silence(wall)) {
+    if (tick) n.hold(stats_, *why);
+  } else if (n.config.clock == "sensor") {
+    // A cycle per control period of sensor time, on the stamp that completes it: a slow but
+    // steady stream slows the cycles instead of making the data look old.
+    if (*n.newest_stamp >= n.next_cycle_t - kCycleStampTolerance) {
+      cycle_t = *n.newest_stamp;
+      // On the grid of periods, unless the stamps jumped past it (start, a gap): then from here.
+      n.next_cycle_t = *n.newest_stamp - n.next_cycle_t < period ? n.next_cycle_t + period : *n.newest_stamp + period;
     }
+  } else if (tick) {
+    cycle_t = Impl::system_now() - *n.epoch;
+  }
+  if (cycle_t) {
+    // Time never goes backwards for the Pipeline (the system clock may be stepped back).
+    const double tc = std::max(*cycle_t, n.last_cycle_t + 1e-6);
+    n.last_cycle_t = tc;
+    n.cycle(stats_, tc);
   }
   n.overhead_ms += ms_since(start) - n.pipeline_ms;
-  if (cycled) {
+  if (cycle_t) {
     // The last hour at 10 Hz is plenty for statistics; older entries go.
     if (stats_.overhead_ms.size() >= 36000) stats_.overhead_ms.erase(stats_.overhead_ms.begin(), stats_.overhead_ms.begin() + 18000);
     stats_.overhead_ms.push_back(n.overhead_ms);

@@ -10,7 +10,10 @@
 //        (PoseStamped, while avoiding), state_topic (String)
 //
 // Time: the first stamp received fixes the epoch (whole seconds), and the Pipeline runs in
-// seconds since it (core/time.hpp); outgoing stamps are absolute again.
+// seconds since it (core/time.hpp); outgoing stamps are absolute again. With `clock: sensor`
+// the Pipeline's time is the newest stamp and a cycle runs when it has advanced by a control
+// period, so its watchdog judges each stream's stamps against the newest data of the others;
+// a wall-clock watchdog (sensor_silence_timeout) stops the robot when nothing arrives at all.
 //
 //   Ros2Node node(config, map.get());
 //   while (!stop) node.spin_once();
@@ -33,6 +36,7 @@ struct NodeStats {
   std::size_t rejected = 0;       ///< messages that could not be used (each logged once per kind)
   std::size_t dropped_points = 0; ///< non-finite points removed from usable frames
   std::size_t cycles = 0;
+  std::size_t silence_stops = 0;  ///< control periods held still by the wall-clock watchdog
   /// Wall ms per cycle spent in the node itself (taking, converting, publishing), without the
   /// time inside the Pipeline's push_* and step: what the node adds over the in-process Pipeline.
   std::vector<double> overhead_ms;

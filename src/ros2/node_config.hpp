@@ -36,11 +36,18 @@ struct Ros2NodeConfig {
   std::string map_frame = "map";
   std::string base_frame = "base_link";
   double control_rate = 10.0;  ///< Hz
-  /// "sensor": the node's clock is the newest sensor stamp, advanced by wall time since it
-  /// arrived (right for a robot, a simulator or a bag: no clock synchronisation needed, and a
-  /// silent sensor still lets time run so the watchdog fires). "system": the wall clock (the
-  /// robot's sensors are stamped by a synchronised system clock).
+  /// "sensor": the node's clock is the newest sensor stamp, and a cycle runs each time it has
+  /// advanced by a control period (right for a robot, a simulator or a bag: no clock
+  /// synchronisation needed). Staleness is then judged on stamps, one stream against the
+  /// newest data of the others (the Pipeline's sensor_timeout), so a stream that is slow but
+  /// steady, such as a simulator in lockstep on a loaded machine, is not stale; a clock that
+  /// stops because nothing arrives any more is caught by sensor_silence_timeout. "system": the
+  /// wall clock, cycles at control_rate of it (the sensors are stamped by a synchronised clock).
   std::string clock = "sensor";
+  /// Wall-clock watchdog, s: when no sensor message at all has arrived for this long, the node
+  /// publishes a zero twist every control period and says which streams fell silent (a dead
+  /// driver or cable freezes the sensor clock, so stamps alone would never call it stale).
+  double sensor_silence_timeout = 0.5;
   std::string map;            ///< map_server YAML of the known map (relative to the config file); empty: none
   std::vector<double> goal;   ///< [x, y, yaw] in map_frame to go to at start; empty: wait for goal_topic
 
@@ -68,7 +75,9 @@ struct Ros2NodeConfig {
     v("map_frame", map_frame, "frame of poses, goals and markers");
     v("base_frame", base_frame, "the robot's body frame (child_frame_id of the odometry)");
     v("control_rate", control_rate, "Pipeline cycles and cmd_vel messages per second, Hz");
-    v("clock", clock, "sensor (newest sensor stamp advanced by wall time) or system (wall clock)");
+    v("clock", clock, "sensor (the newest sensor stamp; cycles when it has advanced a period) or system (wall clock)");
+    v("sensor_silence_timeout", sensor_silence_timeout,
+      "wall time without any sensor message after which the robot stops (zero twist), s");
     v("map", map, "map_server YAML of the known map, relative to this file; empty: open floor");
     v("goal", goal, "[x, y, yaw] in map_frame to go to at start; empty: wait for a goal message");
     v("pipeline", pipeline, "the Pipeline (stepaside defaults lists every field)");

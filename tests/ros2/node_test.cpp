@@ -1,0 +1,202 @@
+// stepaside node's safety stops over real DDS (a domain per test process): staleness is judged
+// on the sensors' stamps, so a slow but steady stream (a simulator in lockstep on a loaded
+// machine) keeps the robot going, while one stream dropping out, or everything falling silent,
+// stops it with a zero twist and says why.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <thread>
+#include <unistd.h>
+
+#include "ros2/dds.hpp"
+#include "ros2/messages.hpp"
+#include "ros2/node.hpp"
+
+namespace stepaside::ros2 {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+constexpr double kT0 = 1.7e9;      // absolute stamp of period 0, s
+constexpr double kPeriod = 0.1;    // the simulator's and the node's control period, s
+
+std::uint32_t test_domain(int salt) { return 100 + static_cast<std::uint32_t>((::getpid() + salt) % 100); }
+
+Ros2NodeConfig truth_config(std::uint32_t domain) {
+  Ros2NodeConfig c;
+  c.domain_id = static_cast<int>(domain);
+  c.odometry_topic = "/ground_truth/odom";
+  c.imu_accel_in_g = false;
+  c.goal = {6.0, 0.0, 0.0};
+  c.pipeline.perception = "truth";
+  return c;
+}
+
+// The robot's side of the wire, as `stepaside sim --dds` publishes it: per period a LiDAR frame
+// (stamped at its first point), IMU samples and the true odometry at the period's end.
+class FakeRobot {
+ public:
+  explicit FakeRobot(std::uint32_t domain)
+      : participant_(domain),
+        lidar_(participant_, sensor_msgs_msg_dds__PointCloud2__desc, "/livox/lidar", QosProfile::default_profile()),
+        imu_(participant_, sensor_msgs_msg_dds__Imu__desc, "/livox/imu", QosProfile::default_profile()),
+        odometry_(participant_, nav_msgs_msg_dds__Odometry__desc, "/ground_truth/odom",
+                  QosProfile::default_profile()),
+        cmd_(participant_, geometry_msgs_msg_dds__Twist__desc, "/cmd_vel", QosProfile::default_profile()),
+        state_(participant_, std_msgs_msg_dds__String__desc, "/stepaside/state", QosProfile::default_profile()) {}
+
+  /// Waits until the node's readers have matched our writers.
+  bool connected(milliseconds timeout = milliseconds(5000)) {
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      if (lidar_.matched() > 0 && imu_.matched() > 0 && odometry_.matched() > 0) return true;
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return false;
+  }
+
+  void publish_odometry_and_imu(int k) {
+    const double t = kT0 + k * kPeriod;
+    for (int i = 1; i <= 4; ++i) {
+      ImuSample s;
+      s.stamp = t - kPeriod + i * kPeriod / 4;
+      s.accel = {0.0, 0.0, 9.81};
+      imu_.write(to_dds(s, s.stamp, "livox_imu", 1.0));
+    }
+    odometry_.write(to_dds_odometry(Pose3::from_pose2(Pose2(0.0, 0.0, 0.0)), Command{}, t, "map", "base_link"));
+  }
+
+  void publish_lidar(int k) {
+    PointFrame f;
+    f.stamp = kT0 + (k - 1) * kPeriod;
+    for (int i = 0; i < 40; ++i) {
+      LidarPoint p;
+      p.x = 4.0f;
+      p.y = -1.0f + 0.05f * static_cast<float>(i);
+      p.z = 0.5f;
+      p.dt = static_cast<float>(kPeriod * i / 40);
+      f.points.push_back(p);
+    }
+    to_dds(f, "livox_frame", cloud_);
+    lidar_.write(cloud_.message);
+  }
+
+  /// The newest twist and state the node published since the last call.
+  void take_outputs() {
+    cmd_.take([&](const geometry_msgs_msg_dds__Twist_& m) { last_cmd = command_from_dds(m); });
+    state_.take([&](const std_msgs_msg_dds__String_& m) { last_state = m.data ? m.data : ""; });
+  }
+
+  std::optional<Command> last_cmd;
+  std::string last_state;
+
+ private:
+  Participant participant_;
+  Writer<sensor_msgs_msg_dds__PointCloud2_> lidar_;
+  Writer<sensor_msgs_msg_dds__Imu_> imu_;
+  Writer<nav_msgs_msg_dds__Odometry_> odometry_;
+  Reader<geometry_msgs_msg_dds__Twist_> cmd_;
+  Reader<std_msgs_msg_dds__String_> state_;
+  PointCloud2Out cloud_;
+};
+
+void spin_for(Ros2Node& node, milliseconds how_long) {
+  const auto until = Clock::now() + how_long;
+  while (Clock::now() < until) node.spin_once(milliseconds(10));
+}
+
+/// Spins until the node has run `cycles` cycles (at most 2 s).
+void spin_until_cycles(Ros2Node& node, std::size_t cycles) {
+  const auto until = Clock::now() + milliseconds(2000);
+  while (node.stats().cycles < cycles && Clock::now() < until) node.spin_once(milliseconds(10));
+}
+
+bool moving(const std::optional<Command>& c) { return c && (c->vx != 0.0 || c->vy != 0.0 || c->wz != 0.0); }
+
+/// Runs periods `first`..`last` normally and quickly (one cycle each), then takes the outputs.
+void drive(Ros2Node& node, FakeRobot& robot, int first, int last) {
+  for (int k = first; k <= last; ++k) {
+    const std::size_t cycles = node.stats().cycles;
+    robot.publish_lidar(k);
+    robot.publish_odometry_and_imu(k);
+    spin_until_cycles(node, cycles + 1);
+  }
+  spin_for(node, milliseconds(50));
+  robot.take_outputs();
+}
+
+TEST(NodeStaleness, ASlowButSteadyStreamWithTheLidarLastIsNotStale) {
+  const std::uint32_t domain = test_domain(11);
+  FakeRobot robot(domain);
+  Ros2Node node(truth_config(domain), nullptr);
+  ASSERT_TRUE(robot.connected());
+  // 0.4 s of wall time per 0.1 s period (more than the Pipeline's 0.3 s sensor_timeout), and
+  // each period's LiDAR frame after its odometry and IMU, as a loaded machine delivers them.
+  for (int k = 1; k <= 6; ++k) {
+    robot.publish_odometry_and_imu(k);
+    spin_for(node, milliseconds(60));
+    robot.publish_lidar(k);
+    spin_for(node, milliseconds(340));
+    EXPECT_EQ(node.pipeline().diagnostics().stop_reason.find("stale"), std::string::npos)
+        << "period " << k << ": " << node.pipeline().diagnostics().stop_reason;
+  }
+  robot.take_outputs();
+  EXPECT_EQ(node.stats().silence_stops, 0u);
+  EXPECT_EQ(node.stats().cycles, 6u) << "one cycle per period of sensor time";
+  EXPECT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
+}
+
+TEST(NodeStaleness, ALidarDropoutStopsTheRobotWithZeroTwistAndSaysWhy) {
+  const std::uint32_t domain = test_domain(23);
+  FakeRobot robot(domain);
+  Ros2Node node(truth_config(domain), nullptr);
+  ASSERT_TRUE(robot.connected());
+  drive(node, robot, 1, 5);
+  ASSERT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
+  // The LiDAR stops; odometry and IMU go on, so its stamps fall behind theirs.
+  for (int k = 6; k <= 10; ++k) {
+    robot.publish_odometry_and_imu(k);
+    spin_until_cycles(node, static_cast<std::size_t>(k));
+  }
+  spin_for(node, milliseconds(50));
+  robot.take_outputs();
+  EXPECT_NE(node.pipeline().diagnostics().stop_reason.find("lidar stale"), std::string::npos)
+      << node.pipeline().diagnostics().stop_reason;
+  ASSERT_TRUE(robot.last_cmd);
+  EXPECT_FALSE(moving(robot.last_cmd));
+  EXPECT_NE(robot.last_state.find("stopped: lidar stale"), std::string::npos) << robot.last_state;
+}
+
+TEST(NodeStaleness, EverythingFallingSilentStopsOnTheWallClock) {
+  const std::uint32_t domain = test_domain(47);
+  FakeRobot robot(domain);
+  Ros2Node node(truth_config(domain), nullptr);
+  ASSERT_TRUE(robot.connected());
+  drive(node, robot, 1, 5);
+  ASSERT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
+  const std::size_t cycles = node.stats().cycles;
+  // Nothing arrives any more: the sensor clock stops, so stamps alone would never call it stale.
+  spin_for(node, milliseconds(900));
+  robot.take_outputs();
+  EXPECT_EQ(node.stats().cycles, cycles) << "no new sensor time, no Pipeline cycle";
+  EXPECT_GT(node.stats().silence_stops, 0u);
+  ASSERT_TRUE(robot.last_cmd);
+  EXPECT_FALSE(moving(robot.last_cmd));
+  EXPECT_NE(robot.last_state.find("stopped: sensors silent (no message for"), std::string::npos) << robot.last_state;
+  EXPECT_NE(robot.last_state.find("lidar"), std::string::npos) << robot.last_state;
+  // The data come back: the robot drives again.
+  drive(node, robot, 6, 9);
+  EXPECT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
+}
+
+TEST(NodeConfig, ANonPositiveSilenceTimeoutIsRefused) {
+  Ros2NodeConfig c;
+  c.sensor_silence_timeout = 0.0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepaside::ros2
