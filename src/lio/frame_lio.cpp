@@ -151,7 +151,8 @@ OdometryFrame FrameLio::push_frame(const PointFrame& frame) {
     out.counters = counters_;
     return out;
   }
-  const FramePoints pts = frame_points(frame, config_.blind, x_.t, counters_);
+  frame_points(frame, config_.blind, x_.t, counters_, pts_);
+  const FramePoints& pts = pts_;
   Time t_end = std::max(frame.stamp, x_.t);
   for (const Time t : pts.time) t_end = std::max(t_end, t);
 

@@ -66,6 +66,7 @@ class FrameLio final : public Odometry {
   State x_, last_healthy_;
   Cov P_;
   std::vector<StampedPose> trajectory_;  // this frame's propagated poses (base)
+  FramePoints pts_;                     // this frame's usable points, kept to reuse its buffers
   Eigen::Vector3d last_trim_center_ = Eigen::Vector3d::Constant(1e300);
 };
 

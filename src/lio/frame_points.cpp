@@ -4,8 +4,12 @@
 
 namespace stepaside::lio {
 
-FramePoints frame_points(const PointFrame& frame, double blind, Time not_before, OdometryCounters& counters) {
-  FramePoints out;
+void frame_points(const PointFrame& frame, double blind, Time not_before, OdometryCounters& counters,
+                  FramePoints& out) {
+  out.lidar.clear();
+  out.time.clear();
+  out.index.clear();
+  out.label.clear();
   out.lidar.reserve(frame.points.size());
   out.time.reserve(frame.points.size());
   out.index.reserve(frame.points.size());
@@ -32,7 +36,6 @@ FramePoints frame_points(const PointFrame& frame, double blind, Time not_before,
     out.index.push_back(static_cast<std::uint32_t>(i));
     out.label.push_back(p.label);
   }
-  return out;
 }
 
 void place_points(const FramePoints& points, const LidarPoseAt& T_map_lidar_at, OdometryFrame& out) {

@@ -24,8 +24,11 @@ struct FramePoints {
   std::size_t size() const { return lidar.size(); }
 };
 
-/// The usable points of `frame`; the dropped ones are counted in `counters`.
-FramePoints frame_points(const PointFrame& frame, double blind, Time not_before, OdometryCounters& counters);
+/// The usable points of `frame` into `out` (cleared first; an odometry keeps one and reuses it, so
+/// that a frame's buffers are not allocated and page-faulted afresh every frame); the dropped
+/// ones are counted in `counters`.
+void frame_points(const PointFrame& frame, double blind, Time not_before, OdometryCounters& counters,
+                  FramePoints& out);
 
 /// T_map_lidar at an instant.
 using LidarPoseAt = std::function<Pose3(Time)>;

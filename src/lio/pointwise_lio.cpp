@@ -287,13 +287,14 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
     out.counters = counters_;
     return out;
   }
-  const FramePoints pts = frame_points(frame, config_.blind, x_.t, counters_);
+  frame_points(frame, config_.blind, x_.t, counters_, pts_);
+  const FramePoints& pts = pts_;
   Time t_end = std::max(frame.stamp, x_.t);
   for (const Time t : pts.time) t_end = std::max(t_end, t);
 
   // The points that update the filter: one per leaf, spread over the frame, taken in time order.
-  std::vector<std::size_t> selected = voxel_select(pts.lidar, pts.time, config_.scan_leaf_size);
-  std::stable_sort(selected.begin(), selected.end(),
+  selected_ = selector_.select(pts.lidar, pts.time, config_.scan_leaf_size);
+  std::stable_sort(selected_.begin(), selected_.end(),
                    [&](std::size_t a, std::size_t b) { return pts.time[a] < pts.time[b]; });
 
   snapshots_.clear();
@@ -301,13 +302,12 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   const bool map_was_empty = map_.empty();
   int matched = 0;
   double abs_residual_sum = 0.0;
-  std::vector<std::size_t> group;
   std::size_t next = 0;
   while (true) {
     const bool imu_due = !imu_buffer_.empty() && imu_buffer_.front().sample.stamp <= t_end;
-    const bool points_due = next < selected.size();
+    const bool points_due = next < selected_.size();
     if (!imu_due && !points_due) break;
-    if (imu_due && (!points_due || imu_buffer_.front().sample.stamp <= pts.time[selected[next]])) {
+    if (imu_due && (!points_due || imu_buffer_.front().sample.stamp <= pts.time[selected_[next]])) {
       const ImuReading r = imu_buffer_.front();
       imu_buffer_.pop_front();
       if (r.sample.stamp < x_.t) {
@@ -317,15 +317,15 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
       propagate(r.sample.stamp);
       update_imu(r);
     } else {
-      const Time t0 = pts.time[selected[next]];
-      group.clear();
+      const Time t0 = pts.time[selected_[next]];
+      group_.clear();
       // A group ends at the duration or at the next IMU sample, whichever comes first.
       const Time limit = imu_buffer_.empty() ? t0 + config_.pointwise.group_duration
                                              : std::min(t0 + config_.pointwise.group_duration, imu_buffer_.front().sample.stamp);
-      while (next < selected.size() && (group.empty() || pts.time[selected[next]] < limit))
-        group.push_back(selected[next++]);
+      while (next < selected_.size() && (group_.empty() || pts.time[selected_[next]] < limit))
+        group_.push_back(selected_[next++]);
       propagate(t0);
-      if (!map_was_empty) matched += update_points(pts, group, abs_residual_sum);
+      if (!map_was_empty) matched += update_points(pts, group_, abs_residual_sum);
     }
     snapshots_.push_back(x_);
   }
@@ -352,8 +352,8 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   // Every kept point deskewed with the state at its own time: the last snapshot before it,
   // carried on at constant w and v. Within a millisecond w dt is a few milliradians, so the
   // first-order rotation I + [w dt]x is exact to well below a millimetre.
-  std::vector<Eigen::Matrix3d> rotations(snapshots_.size());
-  for (std::size_t k = 0; k < snapshots_.size(); ++k) rotations[k] = snapshots_[k].q.toRotationMatrix();
+  rotations_.resize(snapshots_.size());
+  for (std::size_t k = 0; k < snapshots_.size(); ++k) rotations_[k] = snapshots_[k].q.toRotationMatrix();
   std::size_t cursor = 0;
   const auto snapshot_before = [&](Time t) {
     // Points come nearly in time order: step the cursor, search only when it jumps.
@@ -370,8 +370,8 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
     const double dt = pts.time[j] - s.t;
     const Eigen::Vector3d w_dt = s.w * dt, p_imu = T_imu_lidar_ * pts.lidar[j];
     const Eigen::Vector3d shift = s.p + s.v * dt;
-    if (origin) *origin = rotations[k] * (T_imu_lidar_.t + w_dt.cross(T_imu_lidar_.t)) + shift;
-    return Eigen::Vector3d(rotations[k] * (p_imu + w_dt.cross(p_imu)) + shift);
+    if (origin) *origin = rotations_[k] * (T_imu_lidar_.t + w_dt.cross(T_imu_lidar_.t)) + shift;
+    return Eigen::Vector3d(rotations_[k] * (p_imu + w_dt.cross(p_imu)) + shift);
   };
   out.points.resize(pts.size());
   out.origins.resize(pts.size());
@@ -386,10 +386,7 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   // Map update with the deskewed update points, then the radius trim (only every few metres:
   // it walks the whole map).
   if (out.health == OdometryHealth::kTracking) {
-    std::vector<Eigen::Vector3d> add;
-    add.reserve(selected.size());
-    for (const std::size_t j : selected) add.push_back(deskew(j, nullptr));
-    map_.insert(add);
+    for (const std::size_t j : selected_) map_.insert(deskew(j, nullptr));
     if ((x_.p - last_trim_center_).norm() > 0.1 * config_.map_radius) {
       map_.remove_far(x_.p, config_.map_radius);
       last_trim_center_ = x_.p;

@@ -23,7 +23,7 @@
 // MID360 stamps every point differently): one propagation and one iterated update per group,
 // each point placed with the group's state carried to its own time at constant w and v. The
 // update points (one per `scan_leaf_size` leaf) are chosen spread over the frame's time, so
-// every millisecond of the frame has its LiDAR update (voxel_select).
+// every millisecond of the frame has its LiDAR update (LeafSelector).
 //
 // The map is an iVox-like VoxelHashMap of downsampled deskewed points, trimmed to a radius
 // around the robot. See lio/odometry.hpp for the interface and the input/health rules.
@@ -38,6 +38,7 @@
 #include "lio/lio_config.hpp"
 #include "lio/odometry.hpp"
 #include "lio/static_initializer.hpp"
+#include "lio/voxel_downsample.hpp"
 #include "lio/voxel_hash_map.hpp"
 
 namespace stepaside::lio {
@@ -103,6 +104,11 @@ class PointwiseLio final : public Odometry {
   State last_healthy_;
   std::vector<State> snapshots_;  // this frame's states after each update, time-ordered
   Eigen::Vector3d last_trim_center_ = Eigen::Vector3d::Constant(1e300);
+  // Per-frame work buffers, kept so that a frame allocates nothing but its output.
+  FramePoints pts_;
+  LeafSelector selector_;
+  std::vector<std::size_t> selected_, group_;
+  std::vector<Eigen::Matrix3d> rotations_;
   std::vector<Neighbor> neighbors_;
   std::vector<Match> matches_;
 };

@@ -3,21 +3,24 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace stepaside::lio {
 namespace {
 
-// A fixed fraction in [0, 1) for a leaf: the splitmix64 finaliser scrambles the packed
-// coordinates, so neighbouring leaves get unrelated target times.
-double unit_fraction(std::uint64_t key) {
+// The splitmix64 finaliser: scrambles the packed leaf coordinates, so neighbouring leaves get
+// unrelated hash slots and target times.
+std::uint64_t mix(std::uint64_t key) {
   key += 0x9e3779b97f4a7c15ull;
   key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ull;
   key = (key ^ (key >> 27)) * 0x94d049bb133111ebull;
-  key ^= key >> 31;
-  return static_cast<double>(key >> 11) * 0x1.0p-53;
+  return key ^ (key >> 31);
 }
+
+// A leaf's fixed fraction in [0, 1), from its mixed key.
+double unit_fraction(std::uint64_t hash) { return static_cast<double>(hash >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -54,45 +57,68 @@ std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>
   return out;
 }
 
-std::vector<std::size_t> voxel_select(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
-                                      double leaf_size) {
-  if (points.size() != times.size()) throw std::invalid_argument("voxel_select: one time per point");
-  std::vector<std::size_t> out;
+std::size_t LeafSelector::find(std::uint64_t key, std::uint64_t hash) const {
+  const std::size_t mask = table_.size() - 1;
+  std::size_t s = hash & mask;
+  while (table_[s].generation == generation_ && table_[s].key != key) s = (s + 1) & mask;
+  return s;
+}
+
+void LeafSelector::grow(const std::vector<Eigen::Vector3d>& points, double inv_leaf_size) {
+  std::vector<Slot> old(table_.size() * 2, Slot{0, 0, 0});
+  old.swap(table_);
+  for (std::uint32_t& u : used_) {
+    const Slot slot = old[u];
+    const std::uint64_t key = leaf_key(points[slot.best], inv_leaf_size);
+    u = static_cast<std::uint32_t>(find(key, mix(key)));
+    table_[u] = slot;
+  }
+}
+
+const std::vector<std::size_t>& LeafSelector::select(const std::vector<Eigen::Vector3d>& points,
+                                                    const std::vector<double>& times, double leaf_size) {
+  if (points.size() != times.size()) throw std::invalid_argument("LeafSelector: one time per point");
+  if (points.size() > std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("LeafSelector: more than 2^32 points in one frame");
+  out_.clear();
+  const auto usable = [&](std::size_t i) { return points[i].allFinite() && std::isfinite(times[i]); };
   if (!(leaf_size > 0.0)) {
     for (std::size_t i = 0; i < points.size(); ++i)
-      if (points[i].allFinite()) out.push_back(i);
-    return out;
+      if (points[i].allFinite()) out_.push_back(i);
+    return out_;
   }
   double t_min = INFINITY, t_max = -INFINITY;
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (points[i].allFinite() && std::isfinite(times[i])) {
+    if (usable(i)) {
       t_min = std::min(t_min, times[i]);
       t_max = std::max(t_max, times[i]);
     }
-  struct Leaf {
-    double target;
-    std::size_t best;
-    double best_gap;
-  };
-  std::unordered_map<std::uint64_t, Leaf> leaves;
-  leaves.reserve(points.size());
+  const auto target = [&](std::uint64_t hash) { return t_min + unit_fraction(hash) * (t_max - t_min); };
+  // A new generation marks every slot free without touching it; at the wrap the table is cleared.
+  if (++generation_ == 0) {
+    std::fill(table_.begin(), table_.end(), Slot{0, 0, 0});
+    generation_ = 1;
+  }
+  used_.clear();
   const double inv = 1.0 / leaf_size;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite() || !std::isfinite(times[i])) continue;
+    if (!usable(i)) continue;
     const std::uint64_t key = leaf_key(points[i], inv);
-    auto [it, fresh] = leaves.try_emplace(key);
-    Leaf& leaf = it->second;
-    if (fresh) leaf = {t_min + unit_fraction(key) * (t_max - t_min), i, INFINITY};
-    const double gap = std::abs(times[i] - leaf.target);
-    if (gap < leaf.best_gap) {
-      leaf.best = i;
-      leaf.best_gap = gap;
+    const std::uint64_t hash = mix(key);
+    Slot& slot = table_[find(key, hash)];
+    if (slot.generation != generation_) {
+      slot = {key, generation_, static_cast<std::uint32_t>(i)};
+      used_.push_back(static_cast<std::uint32_t>(&slot - table_.data()));
+      if (2 * used_.size() > table_.size()) grow(points, inv);
+    } else {
+      const double t = target(hash);
+      if (std::abs(times[i] - t) < std::abs(times[slot.best] - t)) slot.best = static_cast<std::uint32_t>(i);
     }
   }
-  out.reserve(leaves.size());
-  for (const auto& [key, leaf] : leaves) out.push_back(leaf.best);
-  std::sort(out.begin(), out.end());
-  return out;
+  out_.reserve(used_.size());
+  for (const std::uint32_t s : used_) out_.push_back(table_[s].best);
+  std::sort(out_.begin(), out_.end());
+  return out_;
 }
 
 }  // namespace stepaside::lio

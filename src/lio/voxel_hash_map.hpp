@@ -3,19 +3,20 @@
 // Point-LIO's current master, after Faster-LIO's iVox).
 //
 // Space is cut into cubic voxels; a hash table maps a voxel's integer coordinates to the few map
-// points inside it. Insertion downsamples (a point closer than `min_point_spacing` to one already
+// points inside it. The table is open addressing (linear probing, at most half full) and every
+// voxel's points sit in one pool, so a lookup is one probe of a flat array and one read of the
+// points: no bucket chains, list nodes or per-voxel allocations, which made the node-based
+// table's lookups most of the nearest-neighbour search's time. Insertion downsamples (a point closer than `min_point_spacing` to one already
 // in its voxel is dropped, and a full voxel takes no more), so a static surface seen again and
 // again does not grow the map. Nearest neighbours are searched in the query's voxel and its
 // nearby voxels only (`nearby_type`, Point-LIO's ivox_nearby_type), which is exact within about
 // one voxel and approximate beyond: enough for 5-point plane fitting. Memory is bounded twice:
-// at most `max_voxels` voxels (the least recently updated is dropped first, as iVox's LRU does)
-// and `remove_far` drops the voxels beyond a radius of the robot.
+// at most `max_voxels` voxels (when full, the least recently updated eighth is dropped, iVox's
+// LRU done in batches) and `remove_far` drops the voxels beyond a radius of the robot.
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
-#include <list>
-#include <unordered_map>
 #include <vector>
 
 namespace stepaside::lio {
@@ -38,8 +39,8 @@ struct VoxelHashMapConfig {
       "voxels searched for neighbours besides the query's own: 0, 6 (faces), 18 (+ edges) or 26 "
       "(+ corners), as Point-LIO's ivox_nearby_type");
     v("max_voxels", max_voxels,
-      "most voxels kept; the least recently updated goes first (bounds memory to max_voxels * "
-      "max_points_per_voxel points)");
+      "most voxels kept; when full, the least recently updated eighth goes first (bounds memory "
+      "to max_voxels * max_points_per_voxel points)");
   }
 };
 
@@ -66,7 +67,7 @@ class VoxelHashMap {
   /// Drops every voxel whose centre is farther than `radius` from `center` (m).
   void remove_far(const Eigen::Vector3d& center, double radius);
 
-  std::size_t voxel_count() const { return index_.size(); }
+  std::size_t voxel_count() const { return voxel_count_; }
   std::size_t point_count() const { return point_count_; }
   bool empty() const { return point_count_ == 0; }
   /// Every map point (for saving, drawing and tests; O(map size)).
@@ -75,22 +76,42 @@ class VoxelHashMap {
 
  private:
   using Key = Eigen::Vector3i;
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const;
-  };
-  struct Voxel {
-    Key key;
-    std::vector<Eigen::Vector3f> points;  // float: millimetre-exact within kilometres, half the memory
+  static constexpr std::uint32_t kFree = 0xffffffffu;
+  static constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);
+  /// A voxel, held in the table itself: a lookup reads one slot, then the voxel's points.
+  struct Slot {
+    Key key = Key::Zero();
+    std::uint32_t block = kFree;  // its points: pool_[block * max_points_per_voxel, + count); kFree: no voxel
+    std::uint32_t count = 0;
+    std::uint64_t stamp = 0;      // the insertion that last reached it, for the LRU
   };
 
   Key key_of(const Eigen::Vector3d& p) const;
+  std::size_t home(const Key& key) const;
+  /// The slot of `key`, or kAbsent.
+  std::size_t find(const Key& key) const;
+  /// Adds an empty voxel (evicting and growing as needed); returns its slot.
+  std::size_t add(const Key& key);
+  void erase(const Key& key);
+  /// Erases every voxel for which `drop(slot)` holds.
+  template <class Drop>
+  void erase_if(Drop drop);
+  void evict_least_recent();
+  void rehash(std::size_t table_size);
+  std::size_t pool_offset(std::uint32_t block) const {
+    return static_cast<std::size_t>(block) * static_cast<std::size_t>(config_.max_points_per_voxel);
+  }
 
   VoxelHashMapConfig config_;
   double inv_voxel_size_;
-  std::vector<Key> nearby_;    // offsets searched by knn, own voxel first
-  std::list<Voxel> voxels_;    // most recently updated first
-  std::unordered_map<Key, std::list<Voxel>::iterator, KeyHash> index_;
-  std::size_t point_count_ = 0;
+  std::vector<Key> nearby_;            // offsets searched by knn, own voxel first
+  std::vector<Slot> table_;            // power-of-two size, at most half full
+  int shift_ = 0;                      // 64 - log2(table size), for Fibonacci hashing
+  std::vector<Eigen::Vector3f> pool_;  // fixed-size point blocks; float: millimetre-exact
+                                       // within kilometres, half the memory
+  std::vector<std::uint32_t> free_blocks_;
+  std::uint64_t stamp_ = 0;
+  std::size_t voxel_count_ = 0, point_count_ = 0;
 };
 
 }  // namespace stepaside::lio

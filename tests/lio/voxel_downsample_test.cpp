@@ -29,7 +29,7 @@ TEST(VoxelDownsample, SkipsNonFinitePointsAndPassesThroughWithoutALeaf) {
 // A rosette scan revisits the same leaves all frame long: 200 leaves, each hit once per
 // millisecond for 100 ms. Taking each leaf's first point would put the whole selection in the
 // first millisecond; the point-wise filter needs it spread over the frame.
-TEST(VoxelSelect, OnePointPerLeafSpreadOverTheFrame) {
+TEST(LeafSelector, OnePointPerLeafSpreadOverTheFrame) {
   std::vector<Eigen::Vector3d> pts;
   std::vector<double> times;
   for (int ms = 0; ms < 100; ++ms)
@@ -37,7 +37,8 @@ TEST(VoxelSelect, OnePointPerLeafSpreadOverTheFrame) {
       pts.emplace_back(0.5 * leaf + 0.001 * ms, 0.1, 0.1);
       times.push_back(0.001 * ms);
     }
-  const auto sel = voxel_select(pts, times, 0.5);
+  LeafSelector selector;
+  const std::vector<std::size_t> sel = selector.select(pts, times, 0.5);
   ASSERT_EQ(sel.size(), 200u);
   EXPECT_TRUE(std::is_sorted(sel.begin(), sel.end()));
   std::vector<int> leaves_seen(200, 0), per_decile(10, 0);
@@ -48,16 +49,39 @@ TEST(VoxelSelect, OnePointPerLeafSpreadOverTheFrame) {
   for (const int n : leaves_seen) EXPECT_EQ(n, 1);
   // Uniform would be 20 a decile.
   for (const int n : per_decile) EXPECT_GE(n, 8);
-  // The same input selects the same points (the targets are a hash of the leaf, not random).
-  EXPECT_EQ(voxel_select(pts, times, 0.5), sel);
+  // The same input selects the same points (the targets are a hash of the leaf, not random),
+  // from a fresh selector and from the reused one.
+  EXPECT_EQ(LeafSelector().select(pts, times, 0.5), sel);
+  EXPECT_EQ(selector.select(pts, times, 0.5), sel);
 }
 
-TEST(VoxelSelect, SkipsNonFiniteAndRejectsMismatchedTimes) {
+TEST(LeafSelector, SkipsNonFiniteAndRejectsMismatchedTimes) {
   const std::vector<Eigen::Vector3d> pts = {{0.1, 0.1, 0.1}, {NAN, 0.0, 0.0}, {0.2, 0.1, 0.1}, {3.0, 0.0, 0.0}};
   const std::vector<double> times = {0.0, 0.01, NAN, 0.02};
-  EXPECT_EQ(voxel_select(pts, times, 0.5), (std::vector<std::size_t>{0, 3}));
-  EXPECT_EQ(voxel_select(pts, times, 0.0), (std::vector<std::size_t>{0, 2, 3}));
-  EXPECT_THROW(voxel_select(pts, {0.0}, 0.5), std::invalid_argument);
+  LeafSelector selector;
+  EXPECT_EQ(selector.select(pts, times, 0.5), (std::vector<std::size_t>{0, 3}));
+  EXPECT_EQ(selector.select(pts, times, 0.0), (std::vector<std::size_t>{0, 2, 3}));
+  EXPECT_THROW(selector.select(pts, {0.0}, 0.5), std::invalid_argument);
+}
+
+// An odometry keeps one selector for all its frames: a frame's selection must not depend on the
+// frames before it (leaves left over from a previous, larger frame, or a table grown for it).
+TEST(LeafSelector, ReusedSelectorForgetsThePreviousFrame) {
+  std::vector<Eigen::Vector3d> big, small;
+  std::vector<double> big_t, small_t;
+  for (int i = 0; i < 5000; ++i) {
+    big.emplace_back(0.01 * i, 0.37 * (i % 7), 0.1);
+    big_t.push_back(1e-5 * i);
+  }
+  for (int i = 0; i < 300; ++i) {
+    small.emplace_back(0.013 * i, 0.21 * (i % 5), 0.3);
+    small_t.push_back(2.0 + 3e-4 * i);
+  }
+  LeafSelector reused;
+  reused.select(big, big_t, 0.25);
+  EXPECT_EQ(reused.select(small, small_t, 0.25), LeafSelector().select(small, small_t, 0.25));
+  EXPECT_EQ(reused.select(big, big_t, 0.25), LeafSelector().select(big, big_t, 0.25));
+  EXPECT_TRUE(reused.select({}, {}, 0.25).empty());
 }
 
 }  // namespace

@@ -176,6 +176,36 @@ TEST(VoxelHashMap, MemoryStaysBoundedAlongALongWalk) {
   EXPECT_GT(map.point_count(), 1000u);
 }
 
+// Removal from the open-addressing table moves entries back along their probe runs: after
+// growing the table several times and cutting most of the map away (twice, around two centres),
+// every point that is left must still be found at its own place, and none that was removed.
+TEST(VoxelHashMap, EveryRemainingPointIsFoundAfterRemovals) {
+  VoxelHashMapConfig cfg;
+  cfg.voxel_size = 0.2;
+  cfg.max_points_per_voxel = 2;
+  cfg.min_point_spacing = 1e-4;  // a point inserted again is a duplicate
+  VoxelHashMap map(cfg);
+  Rng rng(11);
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 30000; ++i) cloud.emplace_back(rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-1, 1));
+  map.insert(cloud);
+  ASSERT_GT(map.voxel_count(), 10000u);
+  map.remove_far(Eigen::Vector3d(2.0, 0.0, 0.0), 4.0);
+  map.remove_far(Eigen::Vector3d(0.0, 1.0, 0.0), 3.5);
+  const std::vector<Eigen::Vector3d> left = map.points();
+  ASSERT_GT(left.size(), 1000u);
+  ASSERT_LT(left.size(), cloud.size() / 4);
+  std::vector<Neighbor> nn;
+  for (const auto& p : left) {
+    map.knn(p, 1, nn);
+    ASSERT_EQ(nn.size(), 1u);
+    ASSERT_LT(nn[0].squared_distance, 1e-10) << p.transpose();
+  }
+  // Re-inserting everything gives back what removal took (the freed entries are reused).
+  map.insert(cloud);
+  EXPECT_EQ(map.points().size(), VoxelHashMap(cfg).insert(cloud));
+}
+
 TEST(VoxelHashMap, NonFinitePointsAreIgnored) {
   VoxelHashMap map;
   EXPECT_EQ(map.insert(Eigen::Vector3d(NAN, 0.0, 0.0)), 0u);
