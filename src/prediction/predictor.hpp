@@ -36,7 +36,7 @@ struct PredictorConfig {
   // lasts, which the white-noise acceleration's t^3 growth averages away). Fitted by maximum
   // likelihood on Hotel with its calibrated noise, checked on ETH and Zara01
   // (docs/prediction.md). It is in units of the speed, so it holds whatever the frame period.
-  double velocity_deviation = 0.05;  ///< c, dimensionless
+  double velocity_deviation = 0.04;  ///< c, dimensionless
   double horizon = 3.0;        ///< s
   double horizon_step = 0.1;   ///< s, one LiDAR frame
 

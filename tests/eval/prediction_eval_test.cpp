@@ -96,7 +96,7 @@ TEST(PredictionEval, WritesPredictionJson) {
   // A straight walk without noise calibrates to no acceleration and the smallest noise.
   EXPECT_EQ(r.summary["ekf_config"]["motion"]["measurement_noise"], kMinCalibratedMeasurementNoise);
   EXPECT_EQ(r.summary["noise_calibration"]["process_noise"], 0.0);
-  EXPECT_EQ(r.summary["ekf_config"]["velocity_deviation"], 0.05);
+  EXPECT_EQ(r.summary["ekf_config"]["velocity_deviation"], 0.04);
   options.calibrate = false;
   const PredictionEvalResult configured = run_prediction_eval(options);
   EXPECT_EQ(configured.summary["ekf_config"]["motion"]["measurement_noise"], 0.05);
@@ -168,12 +168,13 @@ TEST(PredictionEval, CalibrationRejectsWhatItCannotMeasure) {
 // The recorded ETH/UCY files as `stepaside eval prediction` runs them: the noise calibrated on
 // each file's observed steps, then the default Predictor (docs/prediction.md has the figures).
 // The target is coverage_95 in [0.90, 0.98] at every step and ADE/FDE no worse than
-// constant velocity on every file; velocity_deviation was fitted on Hotel only. Zara01's
+// constant velocity on every file; velocity_deviation was fitted on Hotel only. Per step:
+//   ETH (both periods) 0.909 .. 0.951, Hotel 0.904 .. 0.979, Zara01 0.941 .. 0.946. Zara01's
 // spline-smooth tracks make the last displacement the best linear predictor: the EKF's FDE
 // there is 0.8 mm (0.09%) over CV's, which the bound allows and pins.
 // Walking people (speed > kWalkingSpeed) are bounded on their own too: a model can reach 95%
 // overall with huge ellipses for walkers and too small ones for standing people. They are at
-// 0.881 .. 0.957 (ETH's last steps and Hotel's first are under 0.90): the bound pins that.
+// 0.876 .. 0.952 (ETH's last steps and Hotel's first are under 0.90): the bound pins that.
 struct RealFile {
   const char* file;
   double seconds_per_frame;
