@@ -8,6 +8,7 @@ lidar_format: livox_custom    # the MID360 launch file's xfer_format 1; pointclo
 lidar_qos: sensor_data        # best effort: matches the driver's reliable publisher too
 imu_topic: /livox/imu
 imu_qos: sensor_data
+imu_queue_depth: 400          # samples kept for the node (2 s at 200 Hz): the odometry needs every one
 imu_accel_in_g: true          # the Livox driver publishes linear_acceleration in g
 odometry_topic: /odom         # the robot's own odometry (e.g. unitree_ros); "" for none
 odometry_qos: sensor_data
@@ -23,6 +24,7 @@ map_frame: odom               # the frame the odometry reports poses in
 base_frame: base_link
 control_rate: 10.0
 clock: sensor
+sensor_silence_timeout: 0.5   # s of wall time with no sensor message at all: zero twist until data returns
 map: ""                       # a map_server YAML of the known map, relative to this file
 
 pipeline:

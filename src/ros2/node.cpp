@@ -47,6 +47,7 @@ void validate(const Ros2NodeConfig& c) {
     dds_topic_name(*topic);
   if (!c.odometry_topic.empty()) dds_topic_name(c.odometry_topic);
   for (const std::string* q : {&c.lidar_qos, &c.imu_qos, &c.odometry_qos, &c.goal_qos}) QosProfile::from_name(*q);
+  if (c.imu_queue_depth < 1) fail("imu_queue_depth", "must be at least 1");
   pipeline::validate(c.pipeline);
 }
 
@@ -91,7 +92,8 @@ struct Ros2Node::Impl {
   Impl(const Ros2NodeConfig& c, const OccupancyGrid* map)
       : config((validate(c), c)),
         participant(c.domain_id >= 0 ? static_cast<std::uint32_t>(c.domain_id) : domain_from_environment()),
-        imu_in(participant, sensor_msgs_msg_dds__Imu__desc, c.imu_topic, QosProfile::from_name(c.imu_qos)),
+        imu_in(participant, sensor_msgs_msg_dds__Imu__desc, c.imu_topic,
+               QosProfile{QosProfile::from_name(c.imu_qos).reliable, c.imu_queue_depth}),
         goal_in(participant, geometry_msgs_msg_dds__PoseStamped__desc, c.goal_topic, QosProfile::from_name(c.goal_qos)),
         cmd_out(participant, geometry_msgs_msg_dds__Twist__desc, c.cmd_vel_topic, QosProfile::default_profile()),
         odometry_out(participant, nav_msgs_msg_dds__Odometry__desc, c.odometry_out_topic, QosProfile::default_profile()),

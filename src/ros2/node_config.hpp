@@ -20,6 +20,12 @@ struct Ros2NodeConfig {
   std::string lidar_qos = "sensor_data";
   std::string imu_topic = "/livox/imu";
   std::string imu_qos = "sensor_data";
+  /// History depth of the IMU reader (its QoS profile's reliability, this depth): 2 s at the
+  /// MID360's 200 Hz. sensor_data's depth of 5 keeps only the newest 5 samples of a burst,
+  /// and the IMU comes in bursts: a simulator publishes a control period's samples at once, a
+  /// driver or network may batch, and a busy node takes late. The point-wise odometry needs
+  /// every sample.
+  int imu_queue_depth = 400;
   bool imu_accel_in_g = true;  ///< the Livox driver publishes linear_acceleration in g
   std::string odometry_topic;  ///< empty: no external odometry (then perception must not need it)
   std::string odometry_qos = "sensor_data";
@@ -62,6 +68,7 @@ struct Ros2NodeConfig {
     v("lidar_qos", lidar_qos, "sensor_data (best effort, matches any publisher) or default (reliable)");
     v("imu_topic", imu_topic, "sensor_msgs/Imu input topic");
     v("imu_qos", imu_qos, "sensor_data or default");
+    v("imu_queue_depth", imu_queue_depth, "IMU samples the reader keeps until the node takes them (overrides the profile's depth)");
     v("imu_accel_in_g", imu_accel_in_g, "linear_acceleration is in g (the Livox driver's unit) and is scaled by 9.80665");
     v("odometry_topic", odometry_topic, "nav_msgs/Odometry of the base in map_frame (external odometry); empty: none");
     v("odometry_qos", odometry_qos, "sensor_data or default");

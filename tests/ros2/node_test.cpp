@@ -69,6 +69,18 @@ class FakeRobot {
     odometry_.write(to_dds_odometry(Pose3::from_pose2(Pose2(0.0, 0.0, 0.0)), Command{}, t, "map", "base_link"));
   }
 
+  /// A control period's IMU at the MID360's 200 Hz, written at once (as `stepaside sim --dds`
+  /// does).
+  void publish_imu_burst(int k) {
+    const double t = kT0 + k * kPeriod;
+    for (int i = 1; i <= 20; ++i) {
+      ImuSample s;
+      s.stamp = t - kPeriod + i * kPeriod / 20;
+      s.accel = {0.0, 0.0, 9.81};
+      imu_.write(to_dds(s, s.stamp, "livox_imu", 1.0));
+    }
+  }
+
   void publish_lidar(int k) {
     PointFrame f;
     f.stamp = kT0 + (k - 1) * kPeriod;
@@ -192,10 +204,28 @@ TEST(NodeStaleness, EverythingFallingSilentStopsOnTheWallClock) {
   EXPECT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
 }
 
+// The point-wise odometry needs every IMU sample; sensor_data's depth of 5 kept only the newest
+// 5 of each period's burst (about 70 % lost in the DDS closed loop).
+TEST(NodeInputs, EveryImuSampleOfABurstIsTaken) {
+  const std::uint32_t domain = test_domain(5);
+  Ros2Node node(truth_config(domain), nullptr);
+  FakeRobot robot(domain);
+  ASSERT_TRUE(robot.connected());
+  for (int k = 1; k <= 5; ++k) {
+    robot.publish_imu_burst(k);
+    spin_for(node, milliseconds(30));
+  }
+  spin_for(node, milliseconds(100));
+  EXPECT_EQ(node.stats().imu_samples, 100u);
+}
+
 TEST(NodeConfig, ANonPositiveSilenceTimeoutIsRefused) {
   Ros2NodeConfig c;
   c.sensor_silence_timeout = 0.0;
   EXPECT_THROW(validate(c), std::invalid_argument);
+  Ros2NodeConfig no_queue;
+  no_queue.imu_queue_depth = 0;
+  EXPECT_THROW(validate(no_queue), std::invalid_argument);
 }
 
 }  // namespace
