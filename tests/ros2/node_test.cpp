@@ -60,22 +60,16 @@ class FakeRobot {
 
   void publish_odometry_and_imu(int k) {
     const double t = kT0 + k * kPeriod;
-    for (int i = 1; i <= 4; ++i) {
-      ImuSample s;
-      s.stamp = t - kPeriod + i * kPeriod / 4;
-      s.accel = {0.0, 0.0, 9.81};
-      imu_.write(to_dds(s, s.stamp, "livox_imu", 1.0));
-    }
+    publish_imu(k, 4);
     odometry_.write(to_dds_odometry(Pose3::from_pose2(Pose2(0.0, 0.0, 0.0)), Command{}, t, "map", "base_link"));
   }
 
-  /// A control period's IMU at the MID360's 200 Hz, written at once (as `stepaside sim --dds`
-  /// does).
-  void publish_imu_burst(int k) {
+  /// Period k's IMU, `samples` evenly spaced, written at once (as `stepaside sim --dds` does).
+  void publish_imu(int k, int samples) {
     const double t = kT0 + k * kPeriod;
-    for (int i = 1; i <= 20; ++i) {
+    for (int i = 1; i <= samples; ++i) {
       ImuSample s;
-      s.stamp = t - kPeriod + i * kPeriod / 20;
+      s.stamp = t - kPeriod + i * kPeriod / samples;
       s.accel = {0.0, 0.0, 9.81};
       imu_.write(to_dds(s, s.stamp, "livox_imu", 1.0));
     }
@@ -212,7 +206,7 @@ TEST(NodeInputs, EveryImuSampleOfABurstIsTaken) {
   FakeRobot robot(domain);
   ASSERT_TRUE(robot.connected());
   for (int k = 1; k <= 5; ++k) {
-    robot.publish_imu_burst(k);
+    robot.publish_imu(k, 20);  // the MID360's 200 Hz
     spin_for(node, milliseconds(30));
   }
   spin_for(node, milliseconds(100));
