@@ -293,7 +293,7 @@ OdometryFrame PointwiseLio::push_frame(const PointFrame& frame) {
   for (const Time t : pts.time) t_end = std::max(t_end, t);
 
   // The points that update the filter: one per leaf, spread over the frame, taken in time order.
-  selected_ = selector_.select(pts.lidar, pts.time, config_.scan_leaf_size);
+  selector_.select(pts.lidar, pts.time, config_.scan_leaf_size, selected_);
   std::stable_sort(selected_.begin(), selected_.end(),
                    [&](std::size_t a, std::size_t b) { return pts.time[a] < pts.time[b]; });
 

@@ -64,28 +64,27 @@ std::size_t LeafSelector::find(std::uint64_t key, std::uint64_t hash) const {
   return s;
 }
 
-void LeafSelector::grow(const std::vector<Eigen::Vector3d>& points, double inv_leaf_size) {
+void LeafSelector::grow() {
   std::vector<Slot> old(table_.size() * 2, Slot{0, 0, 0});
   old.swap(table_);
   for (std::uint32_t& u : used_) {
     const Slot slot = old[u];
-    const std::uint64_t key = leaf_key(points[slot.best], inv_leaf_size);
-    u = static_cast<std::uint32_t>(find(key, mix(key)));
+    u = static_cast<std::uint32_t>(find(slot.key, mix(slot.key)));
     table_[u] = slot;
   }
 }
 
-const std::vector<std::size_t>& LeafSelector::select(const std::vector<Eigen::Vector3d>& points,
-                                                    const std::vector<double>& times, double leaf_size) {
+void LeafSelector::select(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                          double leaf_size, std::vector<std::size_t>& out) {
   if (points.size() != times.size()) throw std::invalid_argument("LeafSelector: one time per point");
   if (points.size() > std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("LeafSelector: more than 2^32 points in one frame");
-  out_.clear();
+  out.clear();
   const auto usable = [&](std::size_t i) { return points[i].allFinite() && std::isfinite(times[i]); };
   if (!(leaf_size > 0.0)) {
     for (std::size_t i = 0; i < points.size(); ++i)
-      if (points[i].allFinite()) out_.push_back(i);
-    return out_;
+      if (points[i].allFinite()) out.push_back(i);
+    return;
   }
   double t_min = INFINITY, t_max = -INFINITY;
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -109,16 +108,15 @@ const std::vector<std::size_t>& LeafSelector::select(const std::vector<Eigen::Ve
     if (slot.generation != generation_) {
       slot = {key, generation_, static_cast<std::uint32_t>(i)};
       used_.push_back(static_cast<std::uint32_t>(&slot - table_.data()));
-      if (2 * used_.size() > table_.size()) grow(points, inv);
+      if (2 * used_.size() > table_.size()) grow();
     } else {
       const double t = target(hash);
       if (std::abs(times[i] - t) < std::abs(times[slot.best] - t)) slot.best = static_cast<std::uint32_t>(i);
     }
   }
-  out_.reserve(used_.size());
-  for (const std::uint32_t s : used_) out_.push_back(table_[s].best);
-  std::sort(out_.begin(), out_.end());
-  return out_;
+  out.reserve(used_.size());
+  for (const std::uint32_t s : used_) out.push_back(table_[s].best);
+  std::sort(out.begin(), out.end());
 }
 
 }  // namespace stepaside::lio

@@ -31,11 +31,11 @@ std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>
 /// per-frame table cost more than the selection itself).
 class LeafSelector {
  public:
-  /// Indices into `points` of the selected points, in input order; non-finite points (or times)
-  /// are skipped. leaf_size <= 0 selects every finite point. The reference is valid until the
-  /// next call. Throws std::invalid_argument if the sizes differ.
-  const std::vector<std::size_t>& select(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
-                                         double leaf_size);
+  /// Indices into `points` of the selected points, in input order, into `out` (cleared first:
+  /// the caller reuses it); non-finite points (or times) are skipped. leaf_size <= 0 selects
+  /// every finite point. Throws std::invalid_argument if the sizes differ.
+  void select(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times, double leaf_size,
+              std::vector<std::size_t>& out);
 
  private:
   struct Slot {
@@ -46,14 +46,13 @@ class LeafSelector {
   /// The slot of `key` (whose mixed hash is `hash`): its own, or the free one where it goes.
   std::size_t find(std::uint64_t key, std::uint64_t hash) const;
   /// Doubles the table and re-inserts this call's leaves.
-  void grow(const std::vector<Eigen::Vector3d>& points, double inv_leaf_size);
+  void grow();
 
   // Open addressing with linear probing, kept under half full: a power-of-two size that grows
   // with the most leaves seen in a frame (16-byte slots: a frame's leaves stay in cache).
   std::vector<Slot> table_ = std::vector<Slot>(1024, Slot{0, 0, 0});
   std::vector<std::uint32_t> used_;  // slots in use this call
   std::uint32_t generation_ = 0;
-  std::vector<std::size_t> out_;
 };
 
 }  // namespace stepaside::lio

@@ -163,8 +163,8 @@ void VoxelHashMap::knn(const Eigen::Vector3d& query, int k, std::vector<Neighbor
     if (static_cast<int>(out.size()) == k) {
       // A voxel whose box lies farther than the k-th neighbour found so far cannot improve on it:
       // skipped before the hash lookup. Own voxel first (nearby_), so once it has filled `out`
-      // most face neighbours go this way; this is about half of the odometry's time on a full
-      // map. The slack covers the float rounding of the point distances below.
+      // most face neighbours go this way (knn is the odometry's largest cost on a full map).
+      // The slack covers the float rounding of the point distances below.
       const Eigen::Vector3d lo = key.cast<double>() * size;
       const Eigen::Vector3d gap = (lo - query).cwiseMax(query - (lo.array() + size).matrix()).cwiseMax(0.0);
       if (gap.squaredNorm() > out.back().squared_distance + 1e-6) continue;

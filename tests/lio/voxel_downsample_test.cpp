@@ -10,6 +10,20 @@
 namespace stepaside::lio {
 namespace {
 
+// What `selector` selects, into a vector holding a stale entry that select must clear.
+std::vector<std::size_t> selection(LeafSelector& selector, const std::vector<Eigen::Vector3d>& points,
+                                   const std::vector<double>& times, double leaf_size) {
+  std::vector<std::size_t> out{42};
+  selector.select(points, times, leaf_size, out);
+  return out;
+}
+
+std::vector<std::size_t> fresh_selection(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                                         double leaf_size) {
+  LeafSelector selector;
+  return selection(selector, points, times, leaf_size);
+}
+
 TEST(VoxelDownsample, OneCentroidPerLeafInFirstHitOrder) {
   const std::vector<Eigen::Vector3d> pts = {
       {0.05, 0.05, 0.05}, {1.05, 0.0, 0.0}, {0.15, 0.05, 0.05}, {-0.05, 0.0, 0.0}, {1.15, 0.1, 0.1}};
@@ -38,7 +52,7 @@ TEST(LeafSelector, OnePointPerLeafSpreadOverTheFrame) {
       times.push_back(0.001 * ms);
     }
   LeafSelector selector;
-  const std::vector<std::size_t> sel = selector.select(pts, times, 0.5);
+  const std::vector<std::size_t> sel = selection(selector, pts, times, 0.5);
   ASSERT_EQ(sel.size(), 200u);
   EXPECT_TRUE(std::is_sorted(sel.begin(), sel.end()));
   std::vector<int> leaves_seen(200, 0), per_decile(10, 0);
@@ -51,17 +65,17 @@ TEST(LeafSelector, OnePointPerLeafSpreadOverTheFrame) {
   for (const int n : per_decile) EXPECT_GE(n, 8);
   // The same input selects the same points (the targets are a hash of the leaf, not random),
   // from a fresh selector and from the reused one.
-  EXPECT_EQ(LeafSelector().select(pts, times, 0.5), sel);
-  EXPECT_EQ(selector.select(pts, times, 0.5), sel);
+  EXPECT_EQ(fresh_selection(pts, times, 0.5), sel);
+  EXPECT_EQ(selection(selector, pts, times, 0.5), sel);
 }
 
 TEST(LeafSelector, SkipsNonFiniteAndRejectsMismatchedTimes) {
   const std::vector<Eigen::Vector3d> pts = {{0.1, 0.1, 0.1}, {NAN, 0.0, 0.0}, {0.2, 0.1, 0.1}, {3.0, 0.0, 0.0}};
   const std::vector<double> times = {0.0, 0.01, NAN, 0.02};
   LeafSelector selector;
-  EXPECT_EQ(selector.select(pts, times, 0.5), (std::vector<std::size_t>{0, 3}));
-  EXPECT_EQ(selector.select(pts, times, 0.0), (std::vector<std::size_t>{0, 2, 3}));
-  EXPECT_THROW(selector.select(pts, {0.0}, 0.5), std::invalid_argument);
+  EXPECT_EQ(selection(selector, pts, times, 0.5), (std::vector<std::size_t>{0, 3}));
+  EXPECT_EQ(selection(selector, pts, times, 0.0), (std::vector<std::size_t>{0, 2, 3}));
+  EXPECT_THROW(selection(selector, pts, {0.0}, 0.5), std::invalid_argument);
 }
 
 // An odometry keeps one selector for all its frames: a frame's selection must not depend on the
@@ -78,10 +92,10 @@ TEST(LeafSelector, ReusedSelectorForgetsThePreviousFrame) {
     small_t.push_back(2.0 + 3e-4 * i);
   }
   LeafSelector reused;
-  reused.select(big, big_t, 0.25);
-  EXPECT_EQ(reused.select(small, small_t, 0.25), LeafSelector().select(small, small_t, 0.25));
-  EXPECT_EQ(reused.select(big, big_t, 0.25), LeafSelector().select(big, big_t, 0.25));
-  EXPECT_TRUE(reused.select({}, {}, 0.25).empty());
+  selection(reused, big, big_t, 0.25);
+  EXPECT_EQ(selection(reused, small, small_t, 0.25), fresh_selection(small, small_t, 0.25));
+  EXPECT_EQ(selection(reused, big, big_t, 0.25), fresh_selection(big, big_t, 0.25));
+  EXPECT_TRUE(selection(reused, {}, {}, 0.25).empty());
 }
 
 }  // namespace
