@@ -16,11 +16,11 @@
 namespace stepaside::perception {
 
 /// Size filters default to Dynablox's C++ header values (25-2500 points, 0.25-2.5 m), which
-/// keep person-sized objects; its YAML disables the extent filter. Growth and separation follow
-/// both (6-connectivity, 0.2 m, a single rim).
+/// keep person-sized objects; its YAML disables the extent filter. Growth follows both
+/// (6-connectivity, a single rim); the separation is 0.3 m instead of their 0.2 m (see visit()).
 struct ClusterConfig {
   int connectivity = 6;                 ///< voxel neighbourhood of region growing: 6, 18, 26
-  double min_cluster_separation = 0.2;  ///< m, clusters with voxel centres this close merge
+  double min_cluster_separation = 0.3;  ///< m, clusters with voxel centres this close merge
   int min_cluster_size = 25;            ///< points
   int max_cluster_size = 2500;          ///< points
   double min_extent = 0.25;             ///< m, box diagonal
@@ -31,7 +31,11 @@ struct ClusterConfig {
   void visit(V& v) {
     v("connectivity", connectivity, "voxel neighbourhood of region growing: 6, 18 or 26");
     v("min_cluster_separation", min_cluster_separation,
-      "clusters with any two voxel centres at most this far apart are merged, m");
+      "clusters with any two voxel centres at most this far apart are merged, m. Dynablox: 0.2 "
+      "(face neighbours only). Beyond about 8 m the MID360's points on a person are 0.15-0.3 m "
+      "apart and their voxels often touch only along an edge (0.28 m): 0.3 joins those pieces "
+      "(not corner neighbours, 0.35 m), so a person walking into view is one cluster of enough "
+      "points a frame or more sooner");
     v("min_cluster_size", min_cluster_size, "fewest points of a kept cluster");
     v("max_cluster_size", max_cluster_size, "most points of a kept cluster");
     v("min_extent", min_extent, "smallest bounding-box diagonal of a kept cluster, m");

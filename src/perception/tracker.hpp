@@ -24,7 +24,7 @@ namespace stepaside::perception {
 
 struct TrackerConfig {
   double gate = 1.0;              ///< m (Dynablox's max_tracking_distance)
-  int hits_to_confirm = 3;        ///< frames
+  int hits_to_confirm = 2;        ///< frames (Dynablox: every cluster, see visit())
   int misses_to_delete = 5;       ///< consecutive frames
   double centroid_noise = 0.05;   ///< m
   /// The per-track filter. Its acceleration noise is three times the predictor's: a track must
@@ -37,7 +37,11 @@ struct TrackerConfig {
     v("gate", gate,
       "largest distance from a track's predicted centroid to a cluster's centroid that can pair "
       "them (equation 4), m");
-    v("hits_to_confirm", hits_to_confirm, "frames with a cluster before a track is confirmed");
+    v("hits_to_confirm", hits_to_confirm,
+      "frames with a cluster before a track is confirmed. Dynablox reports every cluster at once "
+      "(min_track_duration 0); one frame's spurious cluster (a person leaving, a patch of floor "
+      "newly seen) then makes a false track, and a first-hit track has no velocity yet. 2 halves "
+      "the delay of 3 with no false track on the paper's scenes (docs/perception.md)");
     v("misses_to_delete", misses_to_delete, "consecutive frames without a cluster that delete a track");
     v("centroid_noise", centroid_noise,
       "standard deviation of a cluster centre on each ground axis (partial views of a person "

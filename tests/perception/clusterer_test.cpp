@@ -179,6 +179,25 @@ TEST(Clusterer, MergedClustersKeepAllTheirVoxels) {
   EXPECT_FLOAT_EQ(clusters[0].box.max.z(), 1.3f);
 }
 
+// A person about 9 m away: the MID360's points on them are 0.15-0.3 m apart, so their voxels
+// form pieces that touch along an edge only (centres 0.28 m apart). The default separation
+// joins those into one cluster that passes the size filter; a piece only corner to corner
+// (0.35 m) with them, or farther, stays apart.
+TEST(Clusterer, DefaultSeparationJoinsPiecesTouchingAlongAnEdge) {
+  Frame f;
+  for (int z = 0; z < 4; ++z) f.add({0, 0, z}, true, 4);  // legs: 16 points
+  for (int z = 4; z < 7; ++z) f.add({0, 1, z}, true, 4);  // torso, edge-adjacent to (0,0,3): 12
+  f.add({1, 2, 7}, true, 4);                             // corner-adjacent to the torso's top only
+  ClusterConfig cfg;
+  const auto clusters = Clusterer(cfg).cluster(f.hits, f.cloud, kVoxel);
+  ASSERT_EQ(clusters.size(), 2u);
+  const Cluster& person = clusters[0].points.size() > clusters[1].points.size() ? clusters[0] : clusters[1];
+  EXPECT_EQ(person.points.size(), 28u);
+  EXPECT_TRUE(Clusterer(cfg).keep(person));  // 28 >= 25 points: neither piece alone would pass
+  cfg.min_cluster_separation = 0.2;          // Dynablox's: face neighbours only
+  EXPECT_EQ(Clusterer(cfg).cluster(f.hits, f.cloud, kVoxel).size(), 3u);
+}
+
 TEST(Clusterer, RimIsOneVoxelDeepAndNeedsAnEverFreeSeed) {
   Frame f;
   f.add({0, 0, 0}, true);

@@ -50,8 +50,9 @@ TEST(PerceptionStep, OneWalkingPersonIsOneTrackWithTheirVelocity) {
             << scored << " frames from 3.5 s; worst velocity error " << worst_speed_error << " m/s; ids "
             << ids.size() << "\n";
   EXPECT_EQ(ids.size(), 1u);
-  // They start at 2 s and speed up over about half a second; measured 3.0 s.
-  EXPECT_LE(first_confirmed, 3.1);
+  // They start at 2 s and speed up over about half a second; measured 2.9 s (they must first
+  // leave the occupied shell around where they stood, docs/perception.md).
+  EXPECT_LE(first_confirmed, 3.0);
   EXPECT_GE(frames_with_track, scored - 1);
   EXPECT_LT(worst_speed_error, 0.35);
 }

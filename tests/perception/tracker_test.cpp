@@ -31,7 +31,7 @@ int id_of_cluster(const Tracker& tracker, int index) {
 }
 
 TEST(Tracker, ConfirmsAfterHitsDeletesAfterMissesAndNeverReusesIds) {
-  TrackerConfig cfg;  // confirm after 3 hits, delete after 5 misses
+  TrackerConfig cfg;  // confirm after 2 hits, delete after 5 misses
   Tracker tracker(cfg);
   const Eigen::Vector2d p(2.0, 1.0);
   double t = 0.0;
@@ -39,7 +39,7 @@ TEST(Tracker, ConfirmsAfterHitsDeletesAfterMissesAndNeverReusesIds) {
     ASSERT_EQ(tracker.update(t, {cluster_at(p)}), TrackerStatus::kOk);
     ASSERT_EQ(tracker.tracks().size(), 1u);
     EXPECT_EQ(tracker.tracks()[0].hits, k);
-    EXPECT_EQ(tracker.tracks()[0].confirmed, k >= 3) << k;
+    EXPECT_EQ(tracker.tracks()[0].confirmed, k >= 2) << k;
   }
   const int id = tracker.tracks()[0].id;
   for (int k = 1; k <= 4; ++k, t += kPeriod) {
