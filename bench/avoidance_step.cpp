@@ -76,7 +76,7 @@ void BM_CostmapFusionAndDistanceTransform(benchmark::State& state) {
   planning::LocalCostmap costmap;
   for (auto _ : state) {
     costmap.update(world.robot, &world.known, world.points, world.people);
-    benchmark::DoNotOptimize(costmap.distance_field().at(100, 100));
+    benchmark::DoNotOptimize(costmap.static_field().at(100, 100));
   }
 }
 

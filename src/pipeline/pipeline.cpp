@@ -83,6 +83,7 @@ void Pipeline::set_task(const Task& task, Time t) {
   global_path_.clear();
   global_goal_.reset();
   previous_avoidance_point_.reset();
+  previous_field_goal_.reset();
 }
 
 void Pipeline::set_initial_pose(const Pose3& T_map_base, Time t) { perception_->set_initial_pose(T_map_base, t); }
@@ -182,7 +183,8 @@ void Pipeline::select_avoidance_point(Time t, const Pose2& robot, std::span<cons
                                       behavior::BehaviorInput& input) {
   const std::vector<prediction::PredictedPerson> people = prediction::predicted_people(predictor_, ids, t);
   avoidance_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), people);
-  field_.compute(avoidance_costmap_, people);
+  field_.compute(avoidance_costmap_, people, previous_field_goal_);
+  previous_field_goal_ = field_.goal().position;
   planning::AvoidanceRequest request;
   request.robot = robot.t;
   request.previous_point = previous_avoidance_point_;
@@ -231,7 +233,7 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   request.velocity = perception_->velocity();
   request.goal = *decision.target;
   // Nothing static within the local map: free space (the distance field would be +inf).
-  if (std::isfinite(static_costmap_.distance_field().distance(robot.t))) request.field = &static_costmap_.distance_field();
+  if (std::isfinite(static_costmap_.static_field().distance(robot.t))) request.field = &static_costmap_.static_field();
   if (follow_path && global_path_.size() >= 2) {
     // TEB plans to a local goal on the global path (teb_local_planner's
     // max_global_plan_lookahead_dist), facing along it, with via-points up to it.
@@ -341,10 +343,12 @@ Command Pipeline::step(Time t) {
 
   // The avoidance point, while a conflict is predicted or the robot is still yielding.
   stage = Clock::now();
-  if (proactive_ && (input.risk || behavior_.state() == behavior::State::kAvoiding))
+  if (proactive_ && (input.risk || behavior_.state() == behavior::State::kAvoiding)) {
     select_avoidance_point(t, robot, ids, input);
-  else
+  } else {
     previous_avoidance_point_.reset();
+    previous_field_goal_.reset();
+  }
   diagnostics_.timings.avoidance = ms_since(stage);
 
   const behavior::BehaviorDecision decision = behavior_.update(input);

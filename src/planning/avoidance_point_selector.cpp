@@ -24,6 +24,8 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
   const auto non_negative = [](double x) { return std::isfinite(x) && x >= 0.0; };
   if (c.samples < 0) throw std::invalid_argument("avoidance point: samples must be >= 0");
   if (!non_negative(c.rrt_step) || c.rrt_step == 0.0) throw std::invalid_argument("avoidance point: rrt_step must be > 0");
+  if (!non_negative(c.sample_radius) || c.sample_radius == 0.0)
+    throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
       !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance))
     throw std::invalid_argument("avoidance point: weights, safety_saturation and fallback_distance must be >= 0");
@@ -34,7 +36,7 @@ AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, co
                                                  double path_length) const {
   AvoidanceCandidate c;
   c.position = x;
-  c.safety = std::min(costmap.distance_field().distance(x), config_.safety_saturation);
+  c.safety = std::min(costmap.people_field().distance(x), config_.safety_saturation);
   c.distance = path_length;
   c.potential = field.value(x);
   c.hysteresis = request.previous_point ? (x - *request.previous_point).norm() : 0.0;
@@ -45,10 +47,18 @@ AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, co
 
 namespace {
 
-// A uniform point over the grid's extent.
-Eigen::Vector2d uniform_in(const OccupancyGrid& grid, Rng& rng) {
-  const Eigen::Vector2d hi = grid.extent_max();
-  return {rng.uniform(grid.origin.x(), hi.x()), rng.uniform(grid.origin.y(), hi.y())};
+// A uniform point in the disc of `radius` around `centre`, clipped to the grid's extent (a
+// point drawn in the disc outside the grid is drawn again; after a few misses, a point
+// anywhere on the grid).
+Eigen::Vector2d uniform_near(const OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius, Rng& rng) {
+  const Eigen::Vector2d lo = grid.origin, hi = grid.extent_max();
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const double r = radius * std::sqrt(rng.uniform(0.0, 1.0));
+    const double a = rng.uniform(-M_PI, M_PI);
+    const Eigen::Vector2d x = centre + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if ((x.array() >= lo.array()).all() && (x.array() < hi.array()).all()) return x;
+  }
+  return {rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y())};
 }
 
 }  // namespace
@@ -57,7 +67,7 @@ void AvoidancePointSelector::sample_direct(const LocalCostmap& costmap, const Po
                                            const AvoidanceRequest& request, AvoidanceChoice& choice) const {
   Rng rng(static_cast<std::uint64_t>(config_.seed));
   for (int i = 0; i < config_.samples; ++i) {
-    const Eigen::Vector2d x = uniform_in(costmap.grid(), rng);
+    const Eigen::Vector2d x = uniform_near(costmap.grid(), request.robot, config_.sample_radius, rng);
     if (!field.feasible(x)) {
       ++choice.rejected_infeasible;
     } else if (!field.path_feasible(request.robot, x)) {
@@ -76,7 +86,7 @@ void AvoidancePointSelector::sample_tree(const LocalCostmap& costmap, const Pote
   std::vector<Eigen::Vector2d> nodes = {request.robot};
   std::vector<double> cost = {0.0};
   for (int i = 0; i < config_.samples; ++i) {
-    const Eigen::Vector2d target = uniform_in(costmap.grid(), rng);
+    const Eigen::Vector2d target = uniform_near(costmap.grid(), request.robot, config_.sample_radius, rng);
     std::size_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t n = 0; n < nodes.size(); ++n) {
@@ -166,6 +176,9 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
     return choice;
   }
   if (field.feasible(request.robot)) choice.candidates.push_back(score(costmap, field, request, request.robot, 0.0));
+  const Eigen::Vector2d goal = field.goal().position;
+  if (goal != request.robot && field.feasible(goal) && field.path_feasible(request.robot, goal))
+    choice.candidates.push_back(score(costmap, field, request, goal, (goal - request.robot).norm()));
   const std::size_t first_sample = choice.candidates.size();
   if (config_.rrt_tree) {
     sample_tree(costmap, field, request, choice);

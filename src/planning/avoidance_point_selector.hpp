@@ -4,19 +4,28 @@
 //
 //   Q(x) = w_safe S(x) - w_dist D(x, x_start) - w_pot U(x) - w_hyst H(x, x_prev)      (8)
 //
-// is the avoidance point x*. S is the safety margin d(x) (saturated at safety_saturation: beyond
+// is the avoidance point x*. S is the safety margin d_p(x) (saturated at safety_saturation: beyond
 // the conflict radius more room is not more safety, and an unbounded S would send the robot to
 // the far edge of the map), D the path length from the robot, U the potential of equations 5-7,
 // H the distance to the previously chosen point (0 when there is none).
 //
+// The obstacle boundary S measures to is the people's swept footprints (LocalCostmap's d_p),
+// not the walls: with walls in S the safest place in a corridor is its centre line, which is
+// where the person walks. Static obstacles still shape the choice through U (equation 7 with
+// their own reach) and feasibility.
+//
 // Two samplers:
-//   - direct (the paper's simplified variant): uniform samples over the map, each joined to the
+//   - direct (the paper's simplified variant): uniform samples within sample_radius of the robot
+//     (and on the map), each joined to the
 //     robot by a straight line; a sample is rejected if its cell is infeasible or the line
 //     crosses an infeasible cell (PotentialField::path_feasible);
 //   - RRT tree (the paper's "full tree extension"), for non-convex free space such as a corridor
 //     with a corner: each sample extends the nearest tree node by at most rrt_step towards it;
 //     every node is a candidate and D is its path length along the tree.
-// The robot's own position is always a candidate when it is feasible, so staying put competes.
+// The robot's own position is always a candidate when it is feasible, so staying put competes;
+// so is the field's goal x_g when the robot can go straight there, so that the minimum of U_att
+// is not found only as well as the samples happen to fall (in a corridor most of the local map's
+// samples land beyond the walls).
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
 // fallback_distance along the way the robot came (its recent positions), or, without those,
@@ -37,6 +46,9 @@ namespace stepaside::planning {
 
 struct AvoidancePointConfig {
   int samples = 500;                ///< candidates drawn (tree: extension attempts)
+  /// Samples are drawn within this of the robot (and within the map): a step aside, not a walk
+  /// across the local map, and four times denser than over the whole 10 m map.
+  double sample_radius = 3.0;
   bool rrt_tree = false;            ///< grow a tree instead of straight lines from the robot
   double rrt_step = 0.4;            ///< m, longest tree edge
   double w_safe = 1.0;              ///< per m of S
@@ -50,6 +62,7 @@ struct AvoidancePointConfig {
   template <class V>
   void visit(V& v) {
     v("samples", samples, "candidates sampled (with rrt_tree: tree extension attempts)");
+    v("sample_radius", sample_radius, "candidates are sampled within this distance of the robot, m");
     v("rrt_tree", rrt_tree, "grow an RRT tree from the robot instead of straight-line samples");
     v("rrt_step", rrt_step, "longest edge of the RRT tree, m");
     v("w_safe", w_safe, "weight of the safety margin S in Q (equation 8), 1/m");
@@ -105,6 +118,7 @@ struct AvoidanceRequest {
 class AvoidancePointSelector {
  public:
   /// Throws std::invalid_argument for a config that cannot work (samples < 0, rrt_step <= 0,
+  /// sample_radius <= 0,
   /// negative weights or distances).
   explicit AvoidancePointSelector(const AvoidancePointConfig& config = {});
 

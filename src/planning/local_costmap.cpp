@@ -108,18 +108,22 @@ CostmapFusion LocalCostmap::update(const Eigen::Vector2d& robot_position, const 
     ++fusion.static_points_used;
   }
 
+  static_field_ = DistanceField(grid);
+  OccupancyGrid swept(cells_per_side_, cells_per_side_, res, origin, OccupancyGrid::kFree);
   for (const prediction::PredictedPerson& person : people) {
     if (!person.position.allFinite() || !person.velocity.allFinite()) {
       ++fusion.people_not_finite;
       continue;
     }
     // Volume x velocity: the footprint swept along the predicted motion.
-    mark_capsule(grid, person.position, person.position + config_.sweep_time * person.velocity,
+    mark_capsule(swept, person.position, person.position + config_.sweep_time * person.velocity,
                  config_.person_radius);
     ++fusion.people_swept;
   }
-
-  field_ = DistanceField(grid);
+  people_field_ = fusion.people_swept > 0 ? DistanceField(swept) : DistanceField();
+  for (std::size_t i = 0; i < grid.cells.size(); ++i)
+    if (swept.cells[i] == OccupancyGrid::kOccupied) grid.cells[i] = OccupancyGrid::kOccupied;
+  fused_ = std::move(grid);
   return fusion;
 }
 

@@ -2,8 +2,12 @@
 // The fused local map of the avoidance stage (paper section IV-B and Fig. 4): a robot-centred
 // grid holding the static obstacles (the known map, and the perception map's static points in
 // the robot's height band) and every tracked person's footprint dilated along their predicted
-// motion ("Volume x Velocity"), with the exact Euclidean distance d(x) to the nearest of them
-// that equations 7 and 8 use.
+// motion ("Volume x Velocity"), with exact Euclidean distance transforms for d(x).
+//
+// The two kinds of obstacle keep one distance field each, d_s(x) to the static ones and d_p(x)
+// to the swept people, because equations 7 and 8 weigh them differently (potential_field.hpp,
+// avoidance_point_selector.hpp): a wall does not move and may be passed closely, a person's
+// path is uncertain. d(x) = min(d_s, d_p) is the fused map's distance of the paper.
 //
 // The grid is axis-aligned in the map frame (the robot is treated as a disc, so its heading
 // does not matter) and its origin is snapped to a multiple of the resolution, so a cell keeps
@@ -17,6 +21,7 @@
 // robot position that is not finite leaves the map as it was and says so.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <span>
 
 #include "core/occupancy_grid.hpp"
@@ -37,9 +42,12 @@ struct LocalCostmapConfig {
   bool unknown_is_obstacle = true;
   /// CrowdNav's human radius.
   double person_radius = 0.3;
-  /// How far ahead a person's footprint is swept: a 1.3 m/s walker blocks 3.25 m ahead of them,
-  /// about the distance they cover before the robot could finish a side step.
-  double sweep_time = 2.5;
+  /// How far ahead a person's footprint is swept: a 1.3 m/s walker blocks 6.5 m ahead of them,
+  /// more than the avoidance point's sampling radius (3 m) plus its safety saturation (1.5 m),
+  /// so that backing away along a person's path never scores safer (equation 8) than stepping
+  /// out of it. With 2.5 s the robot in a corridor retreated in front of the person, just
+  /// beyond the tip of their footprint, until it was cornered.
+  double sweep_time = 5.0;
 
   template <class V>
   void visit(V& v) {
@@ -71,15 +79,24 @@ class LocalCostmap {
   explicit LocalCostmap(const LocalCostmapConfig& config = {});
 
   /// Rebuilds the grid around the robot from the known map (may be null), static obstacle
-  /// points (map frame) and people, then its distance field.
+  /// points (map frame) and people, then the distance fields (the people's only when there
+  /// are people).
   CostmapFusion update(const Eigen::Vector2d& robot_position, const OccupancyGrid* known_map,
                        std::span<const Eigen::Vector3d> static_points,
                        std::span<const prediction::PredictedPerson> people);
 
   /// The fused obstacles: kOccupied or kFree. Empty before the first update.
-  const OccupancyGrid& grid() const { return field_.grid(); }
-  /// d(x): distance from each cell centre to the nearest obstacle cell centre (+inf if none).
-  const DistanceField& distance_field() const { return field_; }
+  const OccupancyGrid& grid() const { return fused_; }
+  /// d_s(x): distance from each cell centre to the nearest static obstacle cell centre (+inf
+  /// if none).
+  const DistanceField& static_field() const { return static_field_; }
+  /// d_p(x): the same to the nearest swept footprint. Without people it has no grid and
+  /// distance() is +inf everywhere.
+  const DistanceField& people_field() const { return people_field_; }
+  /// d(x) = min(d_s(x), d_p(x)).
+  double distance(const Eigen::Vector2d& p) const {
+    return std::min(static_field_.distance(p), people_field_.distance(p));
+  }
   /// The robot position of the last accepted update.
   const Eigen::Vector2d& robot_position() const { return robot_position_; }
   const LocalCostmapConfig& config() const { return config_; }
@@ -91,7 +108,8 @@ class LocalCostmap {
   LocalCostmapConfig config_;
   int cells_per_side_;
   Eigen::Vector2d robot_position_ = Eigen::Vector2d::Zero();
-  DistanceField field_;
+  OccupancyGrid fused_;
+  DistanceField static_field_, people_field_;
 };
 
 }  // namespace stepaside::planning

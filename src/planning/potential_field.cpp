@@ -9,25 +9,30 @@ namespace stepaside::planning {
 
 PotentialField::PotentialField(const PotentialFieldConfig& c) : config_(c) {
   const auto finite_at_least = [](double x, double low) { return std::isfinite(x) && x >= low; };
-  if (!finite_at_least(c.alpha, 0.0) || !finite_at_least(c.beta, 0.0) || !finite_at_least(c.d0, 0.0) ||
-      c.d0 == 0.0 || !finite_at_least(c.infeasible_threshold, 0.0) || c.infeasible_threshold == 0.0 ||
+  if (!finite_at_least(c.alpha, 0.0) || !finite_at_least(c.beta, 0.0) || !finite_at_least(c.beta_static, 0.0) ||
+      !finite_at_least(c.d0, 0.0) ||
+      c.d0 == 0.0 || !finite_at_least(c.d0_static, 0.0) || c.d0_static == 0.0 || !finite_at_least(c.infeasible_threshold, 0.0) || c.infeasible_threshold == 0.0 ||
       !finite_at_least(c.max_escape, 0.0))
     throw std::invalid_argument(
-        "potential field: alpha, beta and max_escape must be >= 0, d0 and infeasible_threshold > 0");
+        "potential field: alpha, beta, beta_static and max_escape must be >= 0, d0, d0_static and "
+        "infeasible_threshold > 0");
   const AvoidanceGoalConfig& g = c.goal;
   if (!finite_at_least(g.goal_clearance, 0.0) || !finite_at_least(g.retreat_distance, 0.0) ||
       !finite_at_least(g.blocked_retreat_distance, 0.0) || !finite_at_least(g.min_speed, 0.0) ||
-      !finite_at_least(g.side_tie, 0.0) || !finite_at_least(g.min_side_clearance, 0.0))
-    throw std::invalid_argument("potential field: the goal's distances and speed must be finite and >= 0");
-  // Equation 7 solved for U_rep = threshold (beta = 0: nothing but obstacles is infeasible).
-  min_clearance_ = c.beta > 0.0 ? 1.0 / (1.0 / c.d0 + std::sqrt(2.0 * c.infeasible_threshold / c.beta)) : 0.0;
+      !finite_at_least(g.side_tie, 0.0) || !finite_at_least(g.min_side_clearance, 0.0) ||
+      !finite_at_least(g.max_potential, 0.0))
+    throw std::invalid_argument("potential field: the goal's distances, speed and max_potential must be finite and >= 0");
 }
 
-double PotentialField::repulsive(double d) const {
+double PotentialField::min_clearance(double beta, double d0) const {
+  return beta > 0.0 ? 1.0 / (1.0 / d0 + std::sqrt(2.0 * config_.infeasible_threshold / beta)) : 0.0;
+}
+
+double PotentialField::repulsive(double d, double beta, double d0) const {
   if (!(d > 0.0)) return std::numeric_limits<double>::infinity();
-  if (d > config_.d0) return 0.0;
-  const double k = 1.0 / d - 1.0 / config_.d0;
-  return 0.5 * config_.beta * k * k;
+  if (d > d0) return 0.0;
+  const double k = 1.0 / d - 1.0 / d0;
+  return 0.5 * beta * k * k;
 }
 
 double PotentialField::attractive(const Eigen::Vector2d& x) const {
@@ -76,10 +81,14 @@ void PotentialField::compute_repulsive(const LocalCostmap& costmap) {
   resolution_ = grid.resolution;
   origin_ = grid.origin;
   values_.resize(static_cast<size_t>(width_) * height_);
-  const DistanceField& d = costmap.distance_field();
+  // Equation 7 per layer (the header says why), summed.
+  const DistanceField& ds = costmap.static_field();
+  const DistanceField& dp = costmap.people_field();
+  const bool people = !dp.grid().empty();
   for (int r = 0; r < height_; ++r)
     for (int c = 0; c < width_; ++c)
-      values_[static_cast<size_t>(r) * width_ + c] = static_cast<float>(repulsive(d.at(c, r)));
+      values_[static_cast<size_t>(r) * width_ + c] = static_cast<float>(
+          repulsive_static(ds.at(c, r)) + (people ? repulsive(dp.at(c, r)) : 0.0));
 }
 
 void PotentialField::add_attractive() {
@@ -97,13 +106,16 @@ void PotentialField::add_attractive() {
   }
 }
 
-void PotentialField::compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people) {
+void PotentialField::compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people,
+                             const std::optional<Eigen::Vector2d>& previous_goal) {
   compute_repulsive(costmap);
   // values_ holds U_rep alone here, which is what reachability is judged on.
   const Eigen::Vector2d robot = costmap.robot_position();
-  goal_ = place_avoidance_goal(robot, people, config_.goal, [&](const Eigen::Vector2d& x) {
-    return feasible(x) && path_feasible(robot, x);
-  });
+  const auto reachable = [&](const Eigen::Vector2d& x) {
+    return feasible(x) && repulsive_static(costmap.static_field().distance(x)) <= config_.goal.max_potential &&
+           path_feasible(robot, x);
+  };
+  goal_ = place_avoidance_goal(robot, people, config_.goal, reachable, previous_goal);
   add_attractive();
 }
 

@@ -5,18 +5,30 @@
 //   U_att(x) = 1/2 alpha |x - x_g|^2                                         (6)
 //   U_rep(x) = 1/2 beta (1/d(x) - 1/d0)^2   if d(x) <= d0, else 0             (7)
 //
-// with d(x) the LocalCostmap's distance to the nearest static or swept dynamic obstacle, and
-// x_g placed from the people's predicted motion (potential_field_goal.hpp). The field is
+// with x_g placed from the people's predicted motion (potential_field_goal.hpp). The field is
 // discretised on the costmap's cells; a cell whose U exceeds infeasible_threshold is
 // infeasible (the paper's "for example, 80-100"), which defines the feasible domain that the
 // avoidance point selector samples.
 //
-// The defaults put the infeasible iso-line of U_rep at d = 1 / (1/d0 + sqrt(2 T / beta)) = 0.39 m:
-// the Go1's 0.36 m circumscribed radius plus about half a cell, so a feasible cell is one where
-// the robot fits at any heading. alpha keeps U_att well under the threshold across the grid
-// (1/2 alpha (7 m)^2 = 25 at the far corner), so only obstacles make cells infeasible.
+// Equation 7 is applied to each layer of the fused map with its own gain and reach, and the two
+// terms are added: (beta, d0) for the people's swept footprints (distance d_p) and (beta_static,
+// d0_static) for the static obstacles (d_s). The paper's single d(x) = min(d_s, d_p) with one d0
+// cannot tell a wall from a person: with d0 = 1.5 m in a 2.2 m corridor every cell feels the
+// walls, the potential's valley is the centre line, which is straight in the oncoming path, and
+// the robot retreats along it instead of stepping to the wall (the paper's Fig. 6). A wall does
+// not move, so its term is a short, steep barrier that only says where the robot fits; a
+// person's path is uncertain and keeps the long reach.
+//
+// The defaults put the people's infeasible iso-line at d_p = 1 / (1/d0 + sqrt(2 T / beta)) =
+// 0.39 m: the Go1's 0.36 m circumscribed radius plus about half a cell, so the robot fits beside
+// a footprint at any heading. The static barrier is zero beyond 0.36 m and reaches the
+// threshold at d_s = 0.28 m: the Go1's 0.15 m half width plus 0.13 m, room for the robot
+// alongside a wall (it avoids without turning, section IV-C; the local planner's footprint check
+// keeps it off the wall at other headings). alpha keeps U_att well under the threshold across
+// the grid (1/2 alpha (7 m)^2 = 25 at the far corner), so only obstacles make cells infeasible.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -28,18 +40,23 @@ namespace stepaside::planning {
 struct PotentialFieldConfig {
   double alpha = 1.0;                  ///< 1/m^2 (U is unitless)
   double beta = 50.0;                  ///< m^2
-  double d0 = 1.5;                     ///< m
+  double d0 = 1.5;                     ///< m, reach of the people's repulsion
+  double beta_static = 290.0;          ///< m^2, gain of the static obstacles' repulsion
+  double d0_static = 0.36;             ///< m, reach of the static obstacles' repulsion
   double infeasible_threshold = 90.0;  ///< U above this is infeasible
-  /// A path from an infeasible start may cross this much infeasible ground on its way out: a
-  /// step out of the 0.39 m band around a footprint, never a walk through a 0.6 m wide person.
-  double max_escape = 0.6;
+  /// A path from an infeasible start may cross this much infeasible ground on its way out: from
+  /// the centre line of a footprint that reached the robot, across its 0.3 m radius and the
+  /// 0.39 m band around it, never a walk through a 0.6 m wide person (U must not rise).
+  double max_escape = 0.75;
   AvoidanceGoalConfig goal;
 
   template <class V>
   void visit(V& v) {
     v("alpha", alpha, "gain of the attractive potential, equation 6, 1/m^2");
     v("beta", beta, "gain of the repulsive potential, equation 7, m^2");
-    v("d0", d0, "distance beyond which obstacles exert no repulsion, equation 7, m");
+    v("d0", d0, "distance beyond which a person's swept footprint exerts no repulsion, equation 7, m");
+    v("beta_static", beta_static, "gain of the static obstacles' repulsion, equation 7, m^2");
+    v("d0_static", d0_static, "distance beyond which static obstacles exert no repulsion, equation 7, m");
     v("infeasible_threshold", infeasible_threshold, "cells with U above this are infeasible");
     v("max_escape", max_escape, "infeasible length a path may cross to leave an infeasible start, m");
     v("goal", goal, "placement of the attractive goal x_g from the people's predicted motion");
@@ -48,25 +65,34 @@ struct PotentialFieldConfig {
 
 class PotentialField {
  public:
-  /// Throws std::invalid_argument unless alpha, beta >= 0 and d0, infeasible_threshold > 0
-  /// (all finite), max_escape >= 0, and the goal distances are >= 0.
+  /// Throws std::invalid_argument unless alpha, beta >= 0 and d0, d0_static,
+  /// infeasible_threshold > 0 (all finite), max_escape >= 0, and the goal distances are >= 0.
   explicit PotentialField(const PotentialFieldConfig& config = {});
 
-  /// Places x_g from the people around the costmap's robot position (potential_field_goal.hpp)
-  /// and computes U on every cell of the costmap. The goal is reachable when it is in the grid
-  /// and path_feasible() from the robot under U_rep alone.
-  void compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people);
+  /// Places x_g from the people around the costmap's robot position (potential_field_goal.hpp;
+  /// `previous_goal` is the last cycle's x_g of the same encounter, which keeps the side) and
+  /// computes U on every cell of the costmap. The goal is reachable when it is feasible, the
+  /// static obstacles' U_rep there is at most goal.max_potential, and it is path_feasible() from
+  /// the robot under U_rep alone.
+  void compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people,
+               const std::optional<Eigen::Vector2d>& previous_goal = std::nullopt);
   /// The same with x_g given (the robot's navigation target, a fallback point); throws
   /// std::invalid_argument if it is not finite.
   void compute(const LocalCostmap& costmap, const Eigen::Vector2d& goal);
 
   const AvoidanceGoal& goal() const { return goal_; }
-  /// Equation 7 at distance d (+inf at d <= 0).
-  double repulsive(double d) const;
+  /// Equation 7 at distance d from a person's swept footprint (+inf at d <= 0).
+  double repulsive(double d) const { return repulsive(d, config_.beta, config_.d0); }
+  /// Equation 7 at distance d from a static obstacle, with beta_static and d0_static (+inf at
+  /// d <= 0).
+  double repulsive_static(double d) const { return repulsive(d, config_.beta_static, config_.d0_static); }
   /// Equation 6 at x for the current goal.
   double attractive(const Eigen::Vector2d& x) const;
-  /// The clearance at which U_rep reaches the threshold: closer cells are infeasible.
-  double min_clearance() const { return min_clearance_; }
+  /// The distance from a swept footprint at which its U_rep reaches the threshold: closer
+  /// cells are infeasible.
+  double min_clearance() const { return min_clearance(config_.beta, config_.d0); }
+  /// The same for static obstacles.
+  double min_static_clearance() const { return min_clearance(config_.beta_static, config_.d0_static); }
 
   /// U at a cell (float, +inf on obstacles).
   float at(int col, int row) const { return values_[static_cast<size_t>(row) * width_ + col]; }
@@ -85,7 +111,11 @@ class PotentialField {
   const PotentialFieldConfig& config() const { return config_; }
 
  private:
-  /// Fills values_ with U_rep from the costmap's distance field.
+  double repulsive(double d, double beta, double d0) const;
+  /// Equation 7 solved for U_rep = infeasible_threshold (0 when beta = 0: only obstacles
+  /// themselves are infeasible).
+  double min_clearance(double beta, double d0) const;
+  /// Fills values_ with U_rep from the costmap's two distance fields.
   void compute_repulsive(const LocalCostmap& costmap);
   /// Adds U_att for goal_ to values_.
   void add_attractive();
@@ -93,7 +123,6 @@ class PotentialField {
   bool cell(const Eigen::Vector2d& p, int& col, int& row) const;
 
   PotentialFieldConfig config_;
-  double min_clearance_;
   AvoidanceGoal goal_;
   int width_ = 0, height_ = 0;
   double resolution_ = 0.05;

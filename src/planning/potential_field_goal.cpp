@@ -38,7 +38,8 @@ struct PathLine {
 
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
-                                   const std::function<bool(const Eigen::Vector2d&)>& reachable) {
+                                   const std::function<bool(const Eigen::Vector2d&)>& reachable,
+                                   const std::optional<Eigen::Vector2d>& previous) {
   // Weighted sums of each person's offset, split into the part across their path (which a
   // shortened side step scales) and the part along it, for the three variants: beside, mirror
   // side, retreat.
@@ -46,6 +47,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   lateral_sum.fill(Eigen::Vector2d::Zero());
   along_sum.fill(Eigen::Vector2d::Zero());
   std::vector<PathLine> lines;
+  Eigen::Vector2d direction_sum = Eigen::Vector2d::Zero();  // of the oncoming people's motion
   double weight = 0.0;
   for (const prediction::PredictedPerson& person : people) {
     if (!person.position.allFinite() || !person.velocity.allFinite()) continue;
@@ -66,6 +68,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
       along_part = {config.retreat_distance * along, config.retreat_distance * along,
                     config.blocked_retreat_distance * along};
       lines.push_back({person.position, left, true});
+      direction_sum += along / (1.0 + distance);
     } else {
       if (distance < 1e-6) continue;  // no direction to push in
       const Eigen::Vector2d away = e / distance;
@@ -82,23 +85,37 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     weight += w;
   }
   if (weight == 0.0) return {robot, GoalRule::kNoPeople};
+  // A side step keeps the previous goal's place along the people's motion: recomputed from the
+  // robot each cycle, the step back would recede as the robot walks to it, and the robot would
+  // back away in front of the people instead of letting them pass.
+  const Eigen::Vector2d direction = direction_sum.norm() > 1e-9 ? direction_sum.normalized() : Eigen::Vector2d::Zero();
+  const bool anchored = previous && previous->allFinite();
   const auto goal_of = [&](int variant, double scale) -> Eigen::Vector2d {
-    return robot + (scale * lateral_sum[variant] + along_sum[variant]) / weight;
+    const Eigen::Vector2d goal = robot + (scale * lateral_sum[variant] + along_sum[variant]) / weight;
+    if (variant == 2 || !anchored) return goal;
+    return goal + (*previous - goal).dot(direction) * direction;
   };
+  // The side tried first: the one the robot is on, or the one of the previous goal.
+  int first = 0;
+  if (anchored && (goal_of(1, 1.0) - *previous).squaredNorm() < (goal_of(0, 1.0) - *previous).squaredNorm())
+    first = 1;
+  const auto rule_of = [](int variant) { return variant == 0 ? GoalRule::kBeside : GoalRule::kMirrorSide; };
   // The full side steps.
-  if (const Eigen::Vector2d goal = goal_of(0, 1.0); reachable(goal)) return {goal, GoalRule::kBeside};
-  if (const Eigen::Vector2d goal = goal_of(1, 1.0); reachable(goal)) return {goal, GoalRule::kMirrorSide};
+  for (const int variant : {first, 1 - first})
+    if (const Eigen::Vector2d goal = goal_of(variant, 1.0); reachable(goal)) return {goal, rule_of(variant)};
   // The longest reachable shortened side step on either side, if it clears every path line by
-  // min_side_clearance; the side with the wider gap wins (the preferred side on a tie).
+  // min_side_clearance; the first side if it has one, else the other. Without a previous goal
+  // the side with the wider gap wins (the robot's own side on a tie).
   const auto least_gap = [&](const Eigen::Vector2d& x) {
     double gap = std::numeric_limits<double>::infinity();
     for (const PathLine& line : lines) gap = std::min(gap, line.gap(x));
     return gap;
   };
-  constexpr int kScaleSteps = 20;
+  constexpr int kScaleSteps = 40;
   std::optional<Eigen::Vector2d> best;
   double best_gap = config.min_side_clearance;
-  for (int variant = 0; variant < 2; ++variant) {
+  for (const int variant : {first, 1 - first}) {
+    if (best && anchored) break;  // the previous side has room: it stays
     for (int k = kScaleSteps - 1; k > 0; --k) {
       const Eigen::Vector2d goal = goal_of(variant, static_cast<double>(k) / kScaleSteps);
       const double gap = least_gap(goal);

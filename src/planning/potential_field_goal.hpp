@@ -13,18 +13,23 @@
 // A standing or slow person pushes straight away from themselves to goal_clearance.
 // People are weighted by 1 / (1 + distance) and their offsets averaged, so the nearest dominates.
 //
-// The goal must be reachable: inside the map, clear of obstacles, with a clear straight path
-// (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
+// The goal must be reachable: inside the map, feasible and where the static obstacles' U_rep is
+// at most max_potential, with a clear straight path (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
 // side). If neither is, the side step is shortened to the farthest reachable one on either side
 // (in a corridor: to the wall, the paper's Fig. 6, where the person passes the robot) as long
 // as it still takes the robot min_side_clearance from every oncoming path line; the side with
-// more room wins. Only when no side has that much room (a corridor too narrow to step aside)
+// more room wins. The side sticks: given the previous cycle's goal, the side nearer it is tried
+// first (full, then shortened), so that a robot near a person's path line, or between two sides
+// of equal room, does not flip its step from one cycle to the next; and a side step keeps the
+// previous goal's place along the people's motion (recomputed from the robot each cycle, the
+// step back would recede as the robot walks to it). Only when no side has that much room (a corridor too narrow to step aside)
 // does the goal become a pure retreat of blocked_retreat_distance along the people's mean
 // direction, and if nothing is reachable the robot's own position, so that the repulsive field
 // alone shapes the choice.
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <span>
 
 #include "prediction/predicted_person.hpp"
@@ -37,8 +42,8 @@ struct AvoidanceGoalConfig {
   double goal_clearance = 1.5;
   /// How far the goal also steps back along the person's direction (moving away as they come).
   double retreat_distance = 0.5;
-  /// The retreat when no side step is reachable: far enough that the person's swept footprint
-  /// (3.25 m at 1.3 m/s) does not reach the robot for another second.
+  /// The retreat when no side step is reachable, placed anew each cycle so that the robot keeps
+  /// backing away as the people come: 2.5 s at the Go1's 0.8 m/s backward limit.
   double blocked_retreat_distance = 2.0;
   /// People slower than this have no oncoming path; they push straight away.
   double min_speed = 0.2;
@@ -46,9 +51,13 @@ struct AvoidanceGoalConfig {
   double side_tie = 0.1;
   /// A shortened side step counts only if it takes the robot (centre) this far from every
   /// oncoming person's path line: the Go1's 0.15 m half width side-on, a 0.25 m person and
-  /// 0.3 m, so a person who keeps their line passes with a gap near the 0.5 m personal space
-  /// (people also swerve a little). Less room than this: retreat instead.
-  double min_side_clearance = 0.7;
+  /// 0.2 m, which people passing in a corridor accept (and they swerve a little, which the
+  /// 0.5 m personal space then asks of them). Less room than this: retreat instead.
+  double min_side_clearance = 0.6;
+  /// The goal must lie where the static obstacles' U_rep is at most this, out of the steep band
+  /// in front of a wall (it rises to the infeasible threshold within 0.06 m there): a goal in
+  /// that band would pull the avoidance point to a place that equation 8 then scores badly.
+  double max_potential = 5.0;
 
   template <class V>
   void visit(V& v) {
@@ -60,13 +69,14 @@ struct AvoidanceGoalConfig {
     v("side_tie", side_tie, "within this of a person's path the robot steps to its own right, m");
     v("min_side_clearance", min_side_clearance,
       "a side step shortened to the room there is must still reach this far from every oncoming path, m");
+    v("max_potential", max_potential, "the goal lies where the static obstacles' U_rep is at most this");
   }
 };
 
 enum class GoalRule {
   kNoPeople,     ///< nobody oncoming or near: x_g at the robot
   kBeside,       ///< the side step (and step back) of the rule
-  kMirrorSide,   ///< the preferred side was unreachable: the other side
+  kMirrorSide,   ///< the other side: the first unreachable, or kept from the previous goal
   kSideAsRoomAllows,  ///< neither full side step reachable: the longest reachable one
   kRetreat,      ///< no side reachable: straight back along the people's motion
   kUnreachable,  ///< nothing reachable: x_g at the robot
@@ -80,9 +90,11 @@ struct AvoidanceGoal {
 };
 
 /// Places x_g by the rule of the file comment. `reachable(x)` says whether the robot can go
-/// straight from robot to x. People that are not finite are ignored.
+/// straight from robot to x; `previous` is the last cycle's goal of the same encounter, if any.
+/// People that are not finite are ignored.
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
-                                   const std::function<bool(const Eigen::Vector2d&)>& reachable);
+                                   const std::function<bool(const Eigen::Vector2d&)>& reachable,
+                                   const std::optional<Eigen::Vector2d>& previous = std::nullopt);
 
 }  // namespace stepaside::planning

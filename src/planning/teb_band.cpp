@@ -275,7 +275,8 @@ bool TebBand::solve(const Command& velocity, const TebScene& scene, double obsta
   if (scene.field) {
     for (int i = 1; i + 1 < n; ++i) {
       problem.AddResidualBlock(
-          new teb::ObstacleTerm(*scene.field, c.min_obstacle_dist + c.penalty_epsilon, c.inflation_dist,
+          new teb::ObstacleTerm(*scene.field, c.footprint_circle_offset, c.min_obstacle_dist + c.penalty_epsilon,
+                                c.inflation_dist,
                                 teb::scale(c.weight_obstacle * obstacle_multiplier),
                                 teb::scale(c.weight_inflation * obstacle_multiplier)),
           nullptr, poses_[i].data());

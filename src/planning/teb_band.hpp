@@ -54,6 +54,8 @@ class TebBand {
   bool empty() const { return poses_.empty(); }
   int size() const { return static_cast<int>(poses_.size()); }
   Pose2 pose(int i) const { return {poses_[i][0], poses_[i][1], poses_[i][2]}; }
+  /// Pose i as the optimiser holds it: (x, y, theta).
+  Eigen::Vector3d pose_vector(int i) const { return {poses_[i][0], poses_[i][1], poses_[i][2]}; }
   /// Time from pose i to pose i + 1, s.
   double time_step(int i) const { return dts_[i]; }
   /// Time of pose i after the first, s.

@@ -47,10 +47,14 @@ struct TebConfig {
   double acc_lim_theta = 2.0;        ///< rad/s^2 (TEB 0.5)
   double penalty_epsilon = 0.05;     ///< safety margin inside every bound (TEB)
 
-  // Static obstacles, with the robot as a point. TEB 0.5 m; here the Go1's circumscribed radius
-  // (0.36 m) plus half a 0.05 m map cell (the field measures to cell centres) and 1.5 cm.
-  double min_obstacle_dist = 0.4;
-  double inflation_dist = 0.6;  ///< TEB
+  // Static obstacles, with the robot as two circles on its body axis (teb_obstacle_term.hpp):
+  // centres at +-footprint_circle_offset, each kept min_obstacle_dist from obstacles. For the
+  // Go1's 0.65 x 0.30 m trunk, offset a quarter of its length and the circles' radius
+  // sqrt(0.1625^2 + 0.15^2) = 0.22 m, plus half a 0.05 m map cell (the field measures to cell
+  // centres) and 1.5 cm. TEB's point robot keeps 0.5 m.
+  double footprint_circle_offset = 0.1625;  ///< m
+  double min_obstacle_dist = 0.26;
+  double inflation_dist = 0.4;  ///< TEB 0.6 for its point robot; here 0.14 m beyond min_obstacle_dist
 
   // People (TEB's dynamic obstacles, at each pose's own time stamp along the band).
   /// Robot centre to person centre: the Go1's 0.36 m plus a 0.25 m body and 0.09 m of margin.
@@ -123,8 +127,8 @@ struct TebConfig {
   double selection_obst_cost_scale = 100.0;
   /// The first poses checked against the costmap before a band is used (TEB).
   int feasibility_check_no_poses = 5;
-  /// A checked pose must be this far from static obstacles (the robot's circumscribed radius).
-  double feasibility_min_obstacle_dist = 0.36;
+  /// A checked pose's footprint circles must be this far from static obstacles (their radius).
+  double feasibility_min_obstacle_dist = 0.22;
   /// ... and this far from each predicted person (robot radius plus a person's body).
   double feasibility_min_person_dist = 0.6;
 
@@ -148,8 +152,10 @@ struct TebConfig {
     v("acc_lim_y", acc_lim_y, "sideways acceleration limit (omnidirectional), m/s^2");
     v("acc_lim_theta", acc_lim_theta, "yaw acceleration limit, rad/s^2");
     v("penalty_epsilon", penalty_epsilon, "margin inside every bound");
-    v("min_obstacle_dist", min_obstacle_dist, "minimum distance of the robot centre to obstacles, m");
-    v("inflation_dist", inflation_dist, "distance below which obstacles cost a little, m");
+    v("footprint_circle_offset", footprint_circle_offset,
+      "the footprint's two circles sit this far ahead of and behind the robot's centre, m");
+    v("min_obstacle_dist", min_obstacle_dist, "minimum distance of each footprint circle's centre to obstacles, m");
+    v("inflation_dist", inflation_dist, "distance of a footprint circle's centre below which obstacles cost a little, m");
     v("min_person_dist", min_person_dist, "minimum robot-person centre distance along the band, m");
     v("person_inflation_dist", person_inflation_dist, "distance below which people cost a little, m");
     v("person_uncertainty_sigmas", person_uncertainty_sigmas, "standard deviations a prediction widens a person");
@@ -185,7 +191,7 @@ struct TebConfig {
     v("selection_cost_hysteresis", selection_cost_hysteresis, "cost fraction a new class must beat");
     v("selection_obst_cost_scale", selection_obst_cost_scale, "selection cost per m^2 of clearance violation, s");
     v("feasibility_check_no_poses", feasibility_check_no_poses, "leading poses checked before a band is used");
-    v("feasibility_min_obstacle_dist", feasibility_min_obstacle_dist, "clearance a checked pose needs, m");
+    v("feasibility_min_obstacle_dist", feasibility_min_obstacle_dist, "clearance each footprint circle of a checked pose needs, m");
     v("feasibility_min_person_dist", feasibility_min_person_dist, "person clearance a checked pose needs, m");
   }
 };

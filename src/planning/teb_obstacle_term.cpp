@@ -35,26 +35,45 @@ FieldSample sample_field(const DistanceField& field, const Eigen::Vector2d& p) {
   return s;
 }
 
-ObstacleTerm::ObstacleTerm(const DistanceField& field, double min_dist, double inflation_dist, double scale_min,
-                           double scale_inflation)
-    : field_(field), min_dist_(min_dist), inflation_dist_(inflation_dist), scale_min_(scale_min),
+std::array<Eigen::Vector2d, 2> footprint_circles(const Eigen::Vector3d& pose, double offset) {
+  const Eigen::Vector2d axis = offset * Eigen::Vector2d(std::cos(pose.z()), std::sin(pose.z()));
+  return {Eigen::Vector2d(pose.head<2>() + axis), Eigen::Vector2d(pose.head<2>() - axis)};
+}
+
+double footprint_distance(const DistanceField& field, const Eigen::Vector3d& pose, double offset) {
+  const auto circles = footprint_circles(pose, offset);
+  return std::min(sample_field(field, circles[0]).distance, sample_field(field, circles[1]).distance);
+}
+
+ObstacleTerm::ObstacleTerm(const DistanceField& field, double offset, double min_dist, double inflation_dist,
+                           double scale_min, double scale_inflation)
+    : field_(field), offset_(offset), min_dist_(min_dist), inflation_dist_(inflation_dist), scale_min_(scale_min),
       scale_inflation_(scale_inflation) {}
 
 bool ObstacleTerm::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const FieldSample s = sample_field(field_, {parameters[0][0], parameters[0][1]});
-  const bool near_min = s.distance < min_dist_, near_inflation = s.distance < inflation_dist_;  // false on +inf
-  residuals[0] = near_min ? scale_min_ * (min_dist_ - s.distance) : 0.0;
-  residuals[1] = near_inflation ? scale_inflation_ * (inflation_dist_ - s.distance) : 0.0;
-  if (jacobians && jacobians[0]) {
-    double* j = jacobians[0];  // row-major 2 x 3
-    std::fill(j, j + 6, 0.0);
+  const Eigen::Vector3d pose(parameters[0][0], parameters[0][1], parameters[0][2]);
+  const auto circles = footprint_circles(pose, offset_);
+  // d (centre_k) / d theta = +-offset (-sin theta, cos theta).
+  const Eigen::Vector2d axis_rate = offset_ * Eigen::Vector2d(-std::sin(pose.z()), std::cos(pose.z()));
+  if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + 12, 0.0);  // row-major 4 x 3
+  for (int k = 0; k < 2; ++k) {
+    const FieldSample s = sample_field(field_, circles[static_cast<size_t>(k)]);
+    const double sign = k == 0 ? 1.0 : -1.0;
+    const bool near_min = s.distance < min_dist_, near_inflation = s.distance < inflation_dist_;  // false on +inf
+    residuals[2 * k] = near_min ? scale_min_ * (min_dist_ - s.distance) : 0.0;
+    residuals[2 * k + 1] = near_inflation ? scale_inflation_ * (inflation_dist_ - s.distance) : 0.0;
+    if (!(jacobians && jacobians[0])) continue;
+    const double d_theta = sign * s.gradient.dot(axis_rate);
+    double* row = jacobians[0] + 6 * k;
     if (near_min) {
-      j[0] = -scale_min_ * s.gradient.x();
-      j[1] = -scale_min_ * s.gradient.y();
+      row[0] = -scale_min_ * s.gradient.x();
+      row[1] = -scale_min_ * s.gradient.y();
+      row[2] = -scale_min_ * d_theta;
     }
     if (near_inflation) {
-      j[3] = -scale_inflation_ * s.gradient.x();
-      j[4] = -scale_inflation_ * s.gradient.y();
+      row[3] = -scale_inflation_ * s.gradient.x();
+      row[4] = -scale_inflation_ * s.gradient.y();
+      row[5] = -scale_inflation_ * d_theta;
     }
   }
   return true;

@@ -86,7 +86,9 @@ TimedElasticBand::TimedElasticBand(const TebConfig& config)
 
 double TimedElasticBand::margin(const Eigen::Vector2d& p, Time t, const TebScene& scene) const {
   double m = kInf;
-  if (scene.field) m = teb::sample_field(*scene.field, p).distance - config_.min_obstacle_dist;
+  // Without a heading, the worst footprint circle: its centre is within the offset of p.
+  if (scene.field)
+    m = teb::sample_field(*scene.field, p).distance - config_.footprint_circle_offset - config_.min_obstacle_dist;
   for (const PredictedPerson& person : scene.people) {
     if (!predicted_until(person, t, config_.person_prediction_extension)) continue;
     const perception::PositionPrediction at = predicted_at(person, t);
@@ -104,11 +106,13 @@ TimedElasticBand::Approach TimedElasticBand::closest_approach(const TebBand& ban
     const Eigen::Vector2d p = band.pose(i).t;
     const Time t = scene.now + band.time_of(i);
     if (scene.field) {
-      const teb::FieldSample s = teb::sample_field(*scene.field, p);
-      const double m = s.distance - config_.min_obstacle_dist;
-      if (m < a.margin) {
-        const double g = s.gradient.norm();
-        a = {m, i, g > 1e-9 ? Eigen::Vector2d(p - s.gradient / g * s.distance) : p, t};
+      for (const Eigen::Vector2d& c : teb::footprint_circles(band.pose_vector(i), config_.footprint_circle_offset)) {
+        const teb::FieldSample s = teb::sample_field(*scene.field, c);
+        const double m = s.distance - config_.min_obstacle_dist;
+        if (m < a.margin) {
+          const double g = s.gradient.norm();
+          a = {m, i, g > 1e-9 ? Eigen::Vector2d(c - s.gradient / g * s.distance) : c, t};
+        }
       }
     }
     for (const PredictedPerson& person : scene.people) {
@@ -123,24 +127,28 @@ TimedElasticBand::Approach TimedElasticBand::closest_approach(const TebBand& ban
 
 bool TimedElasticBand::feasible(const TebBand& band, const TebScene& scene) const {
   const int last = std::min(band.size() - 1, config_.feasibility_check_no_poses);
-  const auto clear = [&](const Eigen::Vector2d& p, Time t) {
-    if (!p.allFinite()) return false;
-    if (scene.field && teb::sample_field(*scene.field, p).distance < config_.feasibility_min_obstacle_dist)
+  const auto clear = [&](const Eigen::Vector3d& pose, Time t) {
+    if (!pose.allFinite()) return false;
+    if (scene.field && teb::footprint_distance(*scene.field, pose, config_.footprint_circle_offset) <
+                           config_.feasibility_min_obstacle_dist)
       return false;
     for (const PredictedPerson& person : scene.people)
       if (predicted_until(person, t, config_.person_prediction_extension) &&
-          (p - predicted_at(person, t).mean).norm() < config_.feasibility_min_person_dist)
+          (pose.head<2>() - predicted_at(person, t).mean).norm() < config_.feasibility_min_person_dist)
         return false;
     return true;
   };
-  // The first pose is the robot itself: it is where it is. Midpoints catch a segment that jumps
-  // a thin wall between two clear poses.
+  // The first pose is the robot itself: it is where it is. Midpoints (at the mean heading) catch
+  // a segment that jumps a thin wall between two clear poses.
   double t = scene.now;
   for (int i = 1; i <= last; ++i) {
     const double dt = band.time_step(i - 1);
-    if (!clear(0.5 * (band.pose(i - 1).t + band.pose(i).t), t + 0.5 * dt)) return false;
+    const Eigen::Vector3d a = band.pose_vector(i - 1), b = band.pose_vector(i);
+    const Eigen::Vector3d mid(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()),
+                              a.z() + 0.5 * std::remainder(b.z() - a.z(), 2.0 * M_PI));
+    if (!clear(mid, t + 0.5 * dt)) return false;
     t += dt;
-    if (!clear(band.pose(i).t, t)) return false;
+    if (!clear(b, t)) return false;
   }
   return true;
 }

@@ -87,19 +87,45 @@ TEST(AvoidanceScene, NarrowCorridorWithAPersonComingRetreatsAlongTheCorridor) {
   Scene scene;
   test::fill(scene.known, -10.0, -10.0, 10.0, -0.8);  // a 1.6 m corridor along x
   test::fill(scene.known, -10.0, 0.8, 10.0, 10.0);
-  scene.people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  // 8 m away the person's 6.5 m footprint has not reached the robot: a selected retreat.
+  scene.people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
   const AvoidanceChoice choice = scene.run();
   expect_reachable(scene, choice);
   EXPECT_LT(choice.point.x(), -1.0) << choice.message;  // backed away from the person
   EXPECT_LT(std::abs(choice.point.y()), 0.45);          // inside the corridor
+  // 5 m away it has: the corridor is infeasible as far as the robot could escape, and the
+  // fallback backs it down the corridor along the way it came.
+  scene.people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  scene.came_from = {{-3.0, 0.0}, {-1.5, 0.0}};
+  const AvoidanceChoice fallback = scene.run();
+  EXPECT_EQ(fallback.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << fallback.message;
+  EXPECT_LE(fallback.point.x(), -1.0 + 1e-9);
+  EXPECT_LT(std::abs(fallback.point.y()), 0.45);
+}
+
+TEST(AvoidanceScene, InTheCorridorTheRobotStandsByTheWallRatherThanBackingAway) {
+  // The paper's 2.2 m corridor (Fig. 6), a person 6 m ahead walking at the robot along the centre
+  // line, and again 3 m ahead: both times x* is by a wall, out of the person's path, and not
+  // a retreat down the corridor in front of them.
+  for (const double ahead : {6.0, 3.0}) {
+    Scene scene;
+    test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);
+    test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
+    scene.people = {{1, {ahead, 0.0}, {-1.3, 0.0}}};
+    const AvoidanceChoice choice = scene.run();
+    expect_reachable(scene, choice);
+    EXPECT_GT(std::abs(choice.point.y()), 0.6) << "ahead " << ahead << ": " << choice.message;
+    EXPECT_GT(choice.point.x(), -1.0) << "ahead " << ahead << ": " << choice.message;
+    EXPECT_GE(scene.costmap.static_field().distance(choice.point), scene.field.min_static_clearance());
+  }
 }
 
 TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
-  // A 0.6 m closet: no cell is 0.39 m from the walls.
+  // A 0.5 m closet: no cell is far enough from the walls for the Go1 (0.28 m).
   Scene scene;
   scene.known = test::open_map(-10.0, -10.0, 10.0, 10.0, 0.05);
   test::fill(scene.known, -10.0, -10.0, 10.0, 10.0);
-  test::fill(scene.known, -0.3, -0.3, 0.3, 0.3, OccupancyGrid::kFree);
+  test::fill(scene.known, -0.25, -0.25, 0.25, 0.25, OccupancyGrid::kFree);
   scene.people = {{1, {2.0, 0.0}, {-1.0, 0.0}}};
   scene.came_from = {{-3.0, 0.0}, {-1.0, 0.0}, {-0.5, 0.0}};
   const AvoidanceChoice back = scene.run();
@@ -141,7 +167,7 @@ TEST(AvoidanceScene, APersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
   scene.people = prediction::predicted_people(predictor, ids, 4.6);  // abreast of the robot
   const AvoidanceChoice choice = scene.run();
   expect_reachable(scene, choice);
-  EXPECT_GT(scene.costmap.distance_field().distance(scene.robot), 2.0);
+  EXPECT_GT(scene.costmap.distance(scene.robot), 2.0);
 }
 
 TEST(AvoidanceScene, RrtTreeReachesAroundACornerWhereStraightLinesCannot) {

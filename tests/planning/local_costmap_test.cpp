@@ -32,7 +32,7 @@ TEST(LocalCostmap, IsARobotCentredGridSnappedToTheResolution) {
   EXPECT_NEAR(std::remainder(g.origin.y(), 0.05), 0.0, 1e-9);
   const Eigen::Vector2d centre = 0.5 * (g.origin + g.extent_max());
   EXPECT_LE((centre - robot).cwiseAbs().maxCoeff(), 0.05);
-  EXPECT_TRUE(std::isinf(map.distance_field().distance(robot))) << "nothing to be near";
+  EXPECT_TRUE(std::isinf(map.distance(robot))) << "nothing to be near";
 }
 
 TEST(LocalCostmap, FusesTheKnownMapAndStaticPointsInTheHeightBand) {
@@ -59,8 +59,8 @@ TEST(LocalCostmap, FusesTheKnownMapAndStaticPointsInTheHeightBand) {
   EXPECT_FALSE(occupied_at(map, {-2.0, -1.0}));
   EXPECT_TRUE(occupied_at(map, {-4.5, 3.5})) << "unknown counts as an obstacle by default";
   // d(x) is exact: the robot is 2 m from both the wall's face and the point.
-  EXPECT_NEAR(map.distance_field().distance({0.0, 0.0}), 2.0, 0.05);
-  EXPECT_NEAR(map.distance_field().distance({1.0, 0.0}), 1.0, 0.05);
+  EXPECT_NEAR(map.distance({0.0, 0.0}), 2.0, 0.05);
+  EXPECT_NEAR(map.distance({1.0, 0.0}), 1.0, 0.05);
 
   LocalCostmapConfig config;
   config.unknown_is_obstacle = false;
@@ -75,7 +75,9 @@ TEST(LocalCostmap, SweepsEachPersonAlongThePredictedMotionLongerWhenFaster) {
       {2, {-3.0, 0.0}, {0.6, 0.0}},  // slow walker along +x: 1.5 m ahead
       {3, {-3.0, -3.0}, {1.4, 0.0}}, // fast walker along +x: 3.5 m ahead
   };
-  LocalCostmap map;
+  LocalCostmapConfig config;
+  config.sweep_time = 2.5;  // the lengths above
+  LocalCostmap map(config);
   const CostmapFusion fusion = map.update({0.0, 0.0}, nullptr, {}, people);
   EXPECT_EQ(fusion.people_swept, 3);
   EXPECT_TRUE(occupied_at(map, {0.0, 2.0}));
@@ -89,7 +91,7 @@ TEST(LocalCostmap, SweepsEachPersonAlongThePredictedMotionLongerWhenFaster) {
   EXPECT_FALSE(occupied_at(map, {-3.0 + 1.7, -3.0 + 0.4}));
   // The distance field sees the swept region: 0.7 m above the fast walker's capsule edge is 1 m
   // from its centre line.
-  EXPECT_NEAR(map.distance_field().distance({-1.0, -2.0}), 0.7, 0.05);
+  EXPECT_NEAR(map.distance({-1.0, -2.0}), 0.7, 0.05);
 }
 
 TEST(LocalCostmap, SkipsBadPeopleAndKeepsTheMapForABadRobotPosition) {

@@ -25,6 +25,13 @@ TEST(PotentialField, FollowsEquationsFiveToSeven) {
   EXPECT_NEAR(field.repulsive(field.min_clearance()), 90.0, 1e-6);
   EXPECT_GT(field.min_clearance(), 0.36);
   EXPECT_LT(field.min_clearance(), 0.42);
+  // Walls reach only d0_static = 0.36 m, and their iso-line leaves the Go1's 0.15 m half width
+  // plus a margin.
+  EXPECT_EQ(field.repulsive_static(0.4), 0.0);
+  EXPECT_GT(field.repulsive(0.4), 0.0);
+  EXPECT_NEAR(field.repulsive_static(field.min_static_clearance()), 90.0, 1e-6);
+  EXPECT_GT(field.min_static_clearance(), 0.15 + 0.1);
+  EXPECT_LT(field.min_static_clearance(), 0.32);
 
   // A wall at x >= 2 and the goal given at (-1, 1): U = U_att + U_rep on each cell (equation 5).
   OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
@@ -34,11 +41,17 @@ TEST(PotentialField, FollowsEquationsFiveToSeven) {
   field.compute(costmap, Eigen::Vector2d(-1.0, 1.0));
   EXPECT_EQ(field.goal().rule, GoalRule::kGiven);
   const Eigen::Vector2d x(1.025, 0.025);  // a cell centre ~1 m from the wall
-  const double d = costmap.distance_field().distance(x);
-  EXPECT_NEAR(field.value(x), 0.5 * 1.0 * (x - Eigen::Vector2d(-1.0, 1.0)).squaredNorm() + field.repulsive(d), 1e-3);
+  const Eigen::Vector2d near_wall(1.725, 0.025);  // 0.3 m from the wall's nearest cell centre
+  const double d = costmap.static_field().distance(near_wall);
+  EXPECT_NEAR(field.value(near_wall),
+              0.5 * 1.0 * (near_wall - Eigen::Vector2d(-1.0, 1.0)).squaredNorm() + field.repulsive_static(d), 1e-3);
+  EXPECT_GT(field.repulsive_static(d), 0.0);
+  EXPECT_NEAR(field.value(x), field.attractive(x), 1e-3) << "1 m from a wall is beyond d0_static";
   EXPECT_NEAR(field.attractive({-1.0, 1.0}), 0.0, 1e-12);
   EXPECT_TRUE(field.feasible({1.0, 0.0}));
-  EXPECT_FALSE(field.feasible({1.7, 0.0})) << "0.3 m from the wall";
+  EXPECT_TRUE(field.feasible({1.7, 0.0})) << "0.3 m from the wall: the robot fits side-on";
+  EXPECT_FALSE(field.feasible({1.8, 0.0})) << "0.2 m from the wall";
+  EXPECT_NEAR(field.value({1.425, 0.025}), field.attractive({1.425, 0.025}), 1e-3) << "0.6 m from the wall: no repulsion";
   EXPECT_FALSE(field.feasible({2.5, 0.0})) << "in the wall";
   EXPECT_FALSE(field.feasible({50.0, 0.0})) << "outside the grid";
   EXPECT_FALSE(field.feasible({kNaN, 0.0}));
@@ -99,7 +112,7 @@ TEST_F(GoalRuleTest, ANarrowCorridorRetreatsAlongIt) {
   OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
   test::fill(known, -10.0, -10.0, 10.0, -0.8);
   test::fill(known, -10.0, 0.8, 10.0, 10.0);
-  const AvoidanceGoal goal = place({{1, {5.0, 0.0}, {-1.3, 0.0}}}, &known);
+  const AvoidanceGoal goal = place({{1, {8.0, 0.0}, {-1.3, 0.0}}}, &known);
   EXPECT_EQ(goal.rule, GoalRule::kRetreat);
   EXPECT_NEAR(goal.position.x(), -2.0, 1e-9);
   EXPECT_NEAR(goal.position.y(), 0.0, 1e-9);
@@ -114,8 +127,9 @@ TEST_F(GoalRuleTest, ACorridorWithRoomBesideStepsToTheWallInsteadOfRetreating) {
   const AvoidanceGoal goal = place({{1, {5.0, 0.15}, {-1.3, 0.0}}}, &known);
   EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows) << to_string(goal.rule);
   // To the robot's right (away from the person's line at y = 0.15), as far as feasible.
-  EXPECT_LT(goal.position.y(), -0.55);
-  EXPECT_GE(goal.position.y(), -1.1 + field_.min_clearance() - 0.05);  // feasibility is per 5 cm cell
+  // Up to the wall, where the static barrier is still low: the Go1 side-on keeps ~0.2 m.
+  EXPECT_LT(goal.position.y(), -0.7);
+  EXPECT_GE(goal.position.y(), -1.1 + field_.min_static_clearance());
   EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // and the same step back along the motion
   EXPECT_GE(0.15 - goal.position.y(), field_.config().goal.min_side_clearance);
 }
@@ -129,6 +143,25 @@ TEST_F(GoalRuleTest, ACorridorStepsToTheWallAwayFromThePersonsLine) {
   const AvoidanceGoal goal = place({{1, {5.0, -0.4}, {-1.3, 0.0}}}, &known);
   EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows);
   EXPECT_GT(goal.position.y(), 0.55);
+}
+
+TEST_F(GoalRuleTest, AnEncounterKeepsItsSideAndItsPlaceAlongThePath) {
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, -10.0, -10.0, 10.0, -1.1);
+  test::fill(known, -10.0, 1.1, 10.0, 10.0);
+  const std::vector<PredictedPerson> people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
+  // On the person's line the robot keeps right (y < 0) by default...
+  const AvoidanceGoal first = place(people, &known);
+  ASSERT_LT(first.position.y(), -0.6);
+  // ...but an encounter that started on the left stays there, and a goal that stepped back
+  // 0.5 m keeps that place as the robot walks towards it.
+  costmap_.update({-0.3, 0.1}, &known, {}, people);
+  field_.compute(costmap_, people, Eigen::Vector2d(-0.5, 0.75));
+  EXPECT_GT(field_.goal().position.y(), 0.6) << to_string(field_.goal().rule);
+  EXPECT_NEAR(field_.goal().position.x(), -0.5, 1e-9);
+  // Without the previous goal the same robot position would step back again, from itself.
+  field_.compute(costmap_, people);
+  EXPECT_NEAR(field_.goal().position.x(), -0.8, 1e-9);
 }
 
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {

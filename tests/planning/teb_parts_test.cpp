@@ -47,24 +47,53 @@ TEST(TebObstacleField, FreeMapsAndNaNGiveInfinityWithoutSlope) {
   EXPECT_TRUE(std::isinf(teb::sample_field(field, {nan, 0.5}).distance));
 }
 
-TEST(TebObstacleTerm, ResidualsAreTheTwoHinges) {
+TEST(TebObstacleTerm, ResidualsAreTheTwoHingesOfEachFootprintCircle) {
   OccupancyGrid map = test::open_map(-2, -2, 2, 2);
   test::fill(map, -2.0, -2.0, -1.0, 2.0);  // a wall at x <= -1
   const DistanceField field(map);
-  const teb::ObstacleTerm term(field, 0.4, 0.6, 2.0, 1.0);
-  double pose[3] = {-0.5, 0.0, 0.0};  // about 0.5 m from the wall: inside inflation only
+  const double offset = 0.2;
+  const teb::ObstacleTerm term(field, offset, 0.4, 0.6, 2.0, 1.0);
+  // Side-on to the wall, 0.5 m from it: both circles inside inflation only.
+  double pose[3] = {-0.5, 0.0, M_PI / 2};
   const double* params[] = {pose};
-  double r[2], j[6];
+  double r[4], j[12];
   double* jacobians[] = {j};
   ASSERT_TRUE(term.Evaluate(params, r, jacobians));
   const double d = field.distance({-0.5, 0.0});
-  EXPECT_EQ(r[0], 0.0);
-  EXPECT_NEAR(r[1], 1.0 * (0.6 - d), 1e-12);
-  EXPECT_LT(j[3], 0.0) << "moving away from the wall (+x) lowers the residual";
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(r[2 * k], 0.0);
+    EXPECT_NEAR(r[2 * k + 1], 1.0 * (0.6 - field.distance({-0.5, k == 0 ? offset : -offset})), 1e-12);
+    EXPECT_LT(j[6 * k + 3], 0.0) << "moving away from the wall (+x) lowers the residual";
+  }
+  EXPECT_NEAR(r[1], 0.6 - d, 0.02);
+  // Facing the wall at the same place: the front circle is 0.2 m nearer, inside min_dist.
+  pose[2] = M_PI;
+  ASSERT_TRUE(term.Evaluate(params, r, jacobians));
+  EXPECT_GT(r[0], 0.0);
+  EXPECT_EQ(r[2], 0.0) << "the rear circle is 0.7 m from the wall";
+  // The heading's slope agrees with a finite difference: turning side-on frees the front.
+  const double h = 1e-6;
+  double r_plus[4];
+  pose[2] = M_PI - 0.3;
+  ASSERT_TRUE(term.Evaluate(params, r, jacobians));
+  const double slope = j[2];
+  pose[2] += h;
+  ASSERT_TRUE(term.Evaluate(params, r_plus, nullptr));
+  EXPECT_NEAR((r_plus[0] - r[0]) / h, slope, 0.05 * std::abs(slope) + 1e-6);
+  EXPECT_GT(slope, 0.0) << "turning back toward facing the wall (theta -> pi) raises it";
   pose[0] = 1.5;  // far away
   ASSERT_TRUE(term.Evaluate(params, r, jacobians));
-  EXPECT_EQ(r[0], 0.0);
-  EXPECT_EQ(r[1], 0.0);
+  for (const double x : r) EXPECT_EQ(x, 0.0);
+}
+
+TEST(TebObstacleTerm, FootprintDistanceIsTheNearerCircle) {
+  OccupancyGrid map = test::open_map(-2, -2, 2, 2);
+  test::fill(map, -2.0, -2.0, -1.0, 2.0);
+  const DistanceField field(map);
+  const double side_on = teb::footprint_distance(field, {-0.5, 0.0, M_PI / 2}, 0.2);
+  const double facing = teb::footprint_distance(field, {-0.5, 0.0, M_PI}, 0.2);
+  EXPECT_NEAR(side_on, field.distance({-0.5, 0.0}), 0.02);
+  EXPECT_NEAR(facing, side_on - 0.2, 0.01);
 }
 
 TEST(TebPeopleTerm, HingesPerPersonWithTheirExactSlope) {
