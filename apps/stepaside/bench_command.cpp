@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "eval/bench_suite.hpp"
 #include "eval/sim_run.hpp"
 #include "eval/suite.hpp"
+#include "formats/yaml_config.hpp"
 
 namespace stepaside::cli {
 
@@ -27,6 +29,7 @@ struct BenchArgs {
   int jobs = 2;
   bool no_reports = false;
   bool quiet = false;
+  std::optional<std::filesystem::path> config;
 };
 
 void run_bench_command(const BenchArgs& args) {
@@ -40,6 +43,7 @@ void run_bench_command(const BenchArgs& args) {
   options.jobs = args.jobs;
   options.reports = !args.no_reports;
   options.progress = !args.quiet;
+  if (args.config) formats::read_config(formats::YamlNode::load_file(*args.config), options.pipeline);
   for (const eval::SuiteScenario& s : suite.scenarios)
     if (!s.skip_reason.empty() &&
         (args.scenarios.empty() || std::find(args.scenarios.begin(), args.scenarios.end(), s.name) != args.scenarios.end()))
@@ -82,6 +86,10 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::IsMember({"truth", "full"}));
   cmd->add_option("--scenarios", args->scenarios, "Only these scenarios of the suite (comma-separated names)")
       ->delimiter(',');
+  cmd->add_option("--config", args->config,
+                  "Pipeline settings for every run of the proactive, conventional and orca controllers (YAML, "
+                  "any subset of the `pipeline:` keys of config/robot.yaml); --perception still sets each run's mode")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--jobs", args->jobs, "Runs at the same time (one per core)")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_flag("--no-reports", args->no_reports, "Do not write each run's report.html (faster)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -161,6 +161,7 @@ BenchResult run_bench(const Suite& suite, const BenchOptions& options) {
         ro.controller = run.controller;
         ro.out_dir = options.out_dir / run.dir;
         ro.precomputed_counterfactual = group.counterfactual;
+        ro.pipeline = options.pipeline;
         if (run.perception != "none") ro.pipeline.perception = run.perception;
         ro.report = options.reports;
         ro.progress = false;

@@ -18,6 +18,7 @@
 
 #include "eval/suite.hpp"
 #include "pipeline/diagnostics.hpp"
+#include "pipeline/pipeline_config.hpp"
 
 namespace stepaside::eval {
 
@@ -30,6 +31,8 @@ struct BenchOptions {
   std::vector<std::string> perceptions = {"truth"};
   std::vector<std::string> scenarios;        ///< only these (by name); empty: all
   int jobs = 2;                              ///< runs at the same time
+  /// Settings of every pipeline controller's run (the perception mode is each run's own).
+  pipeline::PipelineConfig pipeline;
   bool reports = true;                       ///< write each run's report.html
   bool progress = true;                      ///< progress bar on stderr
 };

@@ -184,7 +184,7 @@ void Pipeline::select_avoidance_point(Time t, const Pose2& robot, std::span<cons
   const std::vector<prediction::PredictedPerson> people = prediction::predicted_people(predictor_, ids, t);
   avoidance_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), people);
   field_.compute(avoidance_costmap_, people, previous_field_goal_);
-  previous_field_goal_ = field_.goal().position;
+  previous_field_goal_ = field_.goal();
   planning::AvoidanceRequest request;
   request.robot = robot.t;
   request.previous_point = previous_avoidance_point_;

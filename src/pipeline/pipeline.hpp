@@ -98,7 +98,7 @@ class Pipeline {
   std::unordered_map<prediction::TrackId, Time> last_seen_;
   std::vector<Eigen::Vector2d> came_from_;
   std::optional<Eigen::Vector2d> previous_avoidance_point_;
-  std::optional<Eigen::Vector2d> previous_field_goal_;  ///< x_g of the last cycle, same encounter
+  std::optional<planning::AvoidanceGoal> previous_field_goal_;  ///< x_g of the last cycle, same encounter
 
   std::vector<Eigen::Vector2d> global_path_;
   std::vector<Eigen::Vector2d> local_path_;  ///< the global path from the robot to the local goal

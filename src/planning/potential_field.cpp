@@ -107,7 +107,7 @@ void PotentialField::add_attractive() {
 }
 
 void PotentialField::compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people,
-                             const std::optional<Eigen::Vector2d>& previous_goal) {
+                             const std::optional<AvoidanceGoal>& previous_goal) {
   compute_repulsive(costmap);
   // values_ holds U_rep alone here, which is what reachability is judged on.
   const Eigen::Vector2d robot = costmap.robot_position();

@@ -75,7 +75,7 @@ class PotentialField {
   /// static obstacles' U_rep there is at most goal.max_potential, and it is path_feasible() from
   /// the robot under U_rep alone.
   void compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people,
-               const std::optional<Eigen::Vector2d>& previous_goal = std::nullopt);
+               const std::optional<AvoidanceGoal>& previous_goal = std::nullopt);
   /// The same with x_g given (the robot's navigation target, a fallback point); throws
   /// std::invalid_argument if it is not finite.
   void compute(const LocalCostmap& costmap, const Eigen::Vector2d& goal);

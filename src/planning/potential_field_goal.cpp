@@ -39,7 +39,7 @@ struct PathLine {
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
                                    const std::function<bool(const Eigen::Vector2d&)>& reachable,
-                                   const std::optional<Eigen::Vector2d>& previous) {
+                                   const std::optional<AvoidanceGoal>& previous) {
   // Weighted sums of each person's offset, split into the part across their path (which a
   // shortened side step scales) and the part along it, for the three variants: beside, mirror
   // side, retreat.
@@ -89,15 +89,19 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   // robot each cycle, the step back would recede as the robot walks to it, and the robot would
   // back away in front of the people instead of letting them pass.
   const Eigen::Vector2d direction = direction_sum.norm() > 1e-9 ? direction_sum.normalized() : Eigen::Vector2d::Zero();
-  const bool anchored = previous && previous->allFinite();
+  // Only a side step anchors: a retreat's place would pull the next side step back with it.
+  const bool anchored = previous && previous->position.allFinite() &&
+                        (previous->rule == GoalRule::kBeside || previous->rule == GoalRule::kMirrorSide ||
+                         previous->rule == GoalRule::kSideAsRoomAllows);
+  const Eigen::Vector2d anchor = anchored ? previous->position : Eigen::Vector2d::Zero();
   const auto goal_of = [&](int variant, double scale) -> Eigen::Vector2d {
     const Eigen::Vector2d goal = robot + (scale * lateral_sum[variant] + along_sum[variant]) / weight;
     if (variant == 2 || !anchored) return goal;
-    return goal + (*previous - goal).dot(direction) * direction;
+    return goal + (anchor - goal).dot(direction) * direction;
   };
   // The side tried first: the one the robot is on, or the one of the previous goal.
   int first = 0;
-  if (anchored && (goal_of(1, 1.0) - *previous).squaredNorm() < (goal_of(0, 1.0) - *previous).squaredNorm())
+  if (anchored && (goal_of(1, 1.0) - anchor).squaredNorm() < (goal_of(0, 1.0) - anchor).squaredNorm())
     first = 1;
   const auto rule_of = [](int variant) { return variant == 0 ? GoalRule::kBeside : GoalRule::kMirrorSide; };
   // The full side steps.
@@ -116,7 +120,10 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   double best_gap = config.min_side_clearance;
   for (const int variant : {first, 1 - first}) {
     if (best && anchored) break;  // the previous side has room: it stays
-    for (int k = kScaleSteps - 1; k > 0; --k) {
+    // On its own side (variant 0) the robot may also keep its lateral place or give some back
+    // (scale <= 0) when it already stands further out than the wall's barrier allows a goal.
+    const int lowest = variant == 0 ? -kScaleSteps / 2 : 1;
+    for (int k = kScaleSteps - 1; k >= lowest; --k) {
       const Eigen::Vector2d goal = goal_of(variant, static_cast<double>(k) / kScaleSteps);
       const double gap = least_gap(goal);
       if (gap < best_gap) break;  // shorter steps on this side only come closer to the paths

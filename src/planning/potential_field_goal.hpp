@@ -17,7 +17,8 @@
 // at most max_potential, with a clear straight path (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
 // side). If neither is, the side step is shortened to the farthest reachable one on either side
 // (in a corridor: to the wall, the paper's Fig. 6, where the person passes the robot) as long
-// as it still takes the robot min_side_clearance from every oncoming path line; the side with
+// as it still takes the robot min_side_clearance from every oncoming path line (on its own side
+// the robot may also stay as far out as it is, or come back in a little); the side with
 // more room wins. The side sticks: given the previous cycle's goal, the side nearer it is tried
 // first (full, then shortened), so that a robot near a person's path line, or between two sides
 // of equal room, does not flip its step from one cycle to the next; and a side step keeps the
@@ -90,11 +91,13 @@ struct AvoidanceGoal {
 };
 
 /// Places x_g by the rule of the file comment. `reachable(x)` says whether the robot can go
-/// straight from robot to x; `previous` is the last cycle's goal of the same encounter, if any.
+/// straight from robot to x; `previous` is the last cycle's goal of the same encounter, if any
+/// (a side step keeps its side and its place along the motion; a retreat or no goal keeps
+/// nothing).
 /// People that are not finite are ignored.
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
                                    const std::function<bool(const Eigen::Vector2d&)>& reachable,
-                                   const std::optional<Eigen::Vector2d>& previous = std::nullopt);
+                                   const std::optional<AvoidanceGoal>& previous = std::nullopt);
 
 }  // namespace stepaside::planning

@@ -156,12 +156,29 @@ TEST_F(GoalRuleTest, AnEncounterKeepsItsSideAndItsPlaceAlongThePath) {
   // ...but an encounter that started on the left stays there, and a goal that stepped back
   // 0.5 m keeps that place as the robot walks towards it.
   costmap_.update({-0.3, 0.1}, &known, {}, people);
-  field_.compute(costmap_, people, Eigen::Vector2d(-0.5, 0.75));
+  field_.compute(costmap_, people, AvoidanceGoal{{-0.5, 0.75}, GoalRule::kSideAsRoomAllows});
   EXPECT_GT(field_.goal().position.y(), 0.6) << to_string(field_.goal().rule);
   EXPECT_NEAR(field_.goal().position.x(), -0.5, 1e-9);
-  // Without the previous goal the same robot position would step back again, from itself.
+  // Without the previous goal the same robot position would step back again, from itself, and
+  // so it does after a retreat: a retreat's place anchors nothing.
   field_.compute(costmap_, people);
   EXPECT_NEAR(field_.goal().position.x(), -0.8, 1e-9);
+  field_.compute(costmap_, people, AvoidanceGoal{{-2.3, 0.1}, GoalRule::kRetreat});
+  EXPECT_NEAR(field_.goal().position.x(), -0.8, 1e-9);
+}
+
+TEST_F(GoalRuleTest, ARobotAlreadyByTheWallStaysThereInsteadOfRetreating) {
+  // The robot stands closer to the wall than a goal may lie (the TEB's footprint fits there):
+  // the side step is its own lateral place or a little less, not a retreat down the corridor.
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, -10.0, -10.0, 10.0, -1.1);
+  test::fill(known, -10.0, 1.1, 10.0, 10.0);
+  const std::vector<PredictedPerson> people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
+  costmap_.update({0.0, -0.8}, &known, {}, people);
+  field_.compute(costmap_, people);
+  EXPECT_EQ(field_.goal().rule, GoalRule::kSideAsRoomAllows) << to_string(field_.goal().rule);
+  EXPECT_LT(field_.goal().position.y(), -0.6);
+  EXPECT_GT(field_.goal().position.y(), -0.81);
 }
 
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
