@@ -12,7 +12,8 @@ struct OrcaConfig {
   double time_horizon = 5.0;
   /// tau for static obstacles (CrowdNav 5 s).
   double time_horizon_obstacles = 5.0;
-  /// The robot as a disc: the Go1's circumscribed radius (TebConfig feasibility_min_obstacle_dist).
+  /// The robot as a disc: the Go1's circumscribed radius (ORCA needs one disc; the TEB covers the
+  /// trunk with two smaller circles, TebConfig footprint_circle_offset).
   double robot_radius = 0.36;
   /// A person as a disc (CrowdNav's human radius, LocalCostmapConfig person_radius).
   double person_radius = 0.3;
