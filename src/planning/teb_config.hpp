@@ -54,7 +54,11 @@ struct TebConfig {
   // centres) and 1.5 cm. TEB's point robot keeps 0.5 m.
   double footprint_circle_offset = 0.1625;  ///< m
   double min_obstacle_dist = 0.26;
-  double inflation_dist = 0.4;  ///< TEB 0.6 for its point robot; here 0.14 m beyond min_obstacle_dist
+  /// TEB 0.6 m for its point robot. Here 0.04 m beyond min_obstacle_dist: in the 2.2 m corridor
+  /// a wider band held the robot 0.1 m further from the wall than the avoidance point, and that
+  /// 0.1 m came off the passing person's clearance (corridor_single, bench seeds 1-4: min
+  /// clearance 0.41-0.51 m with 0.4, 0.44-0.56 m with 0.3; no wall contact in the suite).
+  double inflation_dist = 0.3;
 
   // People (TEB's dynamic obstacles, at each pose's own time stamp along the band).
   /// Robot centre to person centre: the Go1's 0.36 m plus a 0.25 m body and 0.09 m of margin.
