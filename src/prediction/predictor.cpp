@@ -23,6 +23,8 @@ Predictor::Predictor(const PredictorConfig& config) : config_(config) {
   validate(m);
   if (!std::isfinite(config.velocity_deviation) || !(config.velocity_deviation >= 0.0))
     throw std::invalid_argument("prediction: velocity_deviation must be >= 0");
+  if (!std::isfinite(config.heading_diffusion) || !(config.heading_diffusion >= 0.0))
+    throw std::invalid_argument("prediction: heading_diffusion must be >= 0");
   if (!std::isfinite(config.horizon) || !(config.horizon >= 0.0) || !std::isfinite(config.horizon_step) ||
       !(config.horizon_step > 0.0))
     throw std::invalid_argument("prediction: horizon must be >= 0 and horizon_step > 0");
@@ -64,12 +66,18 @@ const ConstantVelocityEkf* Predictor::checked(TrackId id, Time t) const {
 std::optional<PositionPrediction> Predictor::predict(TrackId id, Time t) const {
   const ConstantVelocityEkf* track = checked(id, t);
   if (track == nullptr) return std::nullopt;
-  return with_velocity_deviation(*track, t);
+  return person_at(*track, t);
 }
 
-PositionPrediction Predictor::with_velocity_deviation(const ConstantVelocityEkf& track, Time t) const {
+PositionPrediction Predictor::person_at(const ConstantVelocityEkf& track, Time t) const {
   PositionPrediction p = track.predict(t);
-  const double sigma = config_.velocity_deviation * (t - track.time()) * track.velocity().norm();
+  const double h = t - track.time();
+  // E[cos] of a heading that diffused for s seconds is exp(-D s / 2); its integral over the
+  // horizon is the mean's travel time. expm1 keeps it exact as D h goes to 0.
+  const double k = 0.5 * config_.heading_diffusion;
+  const double travel = k * h > 1e-12 ? -std::expm1(-k * h) / k : h;
+  p.mean = track.position() + travel * track.velocity();
+  const double sigma = config_.velocity_deviation * h * track.velocity().norm();
   p.covariance.diagonal().array() += sigma * sigma;
   return p;
 }
@@ -81,7 +89,7 @@ std::vector<PositionPrediction> Predictor::predict_horizon(TrackId id, Time t_no
   const long n = std::lround(config_.horizon / config_.horizon_step);
   samples.reserve(static_cast<std::size_t>(n));
   for (long k = 1; k <= n; ++k)
-    samples.push_back(with_velocity_deviation(*track, t_now + static_cast<double>(k) * config_.horizon_step));
+    samples.push_back(person_at(*track, t_now + static_cast<double>(k) * config_.horizon_step));
   return samples;
 }
 

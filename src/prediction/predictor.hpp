@@ -37,6 +37,12 @@ struct PredictorConfig {
   // likelihood on Hotel with its calibrated noise, checked on ETH and Zara01
   // (docs/prediction.md). It is in units of the speed, so it holds whatever the frame period.
   double velocity_deviation = 0.04;  ///< c, dimensionless
+  // The mean is a constant-velocity walker whose heading wanders as a random walk of this
+  // diffusion D: its expected velocity h s ahead is v exp(-D h / 2), so the mean travels
+  // v (1 - exp(-D h / 2)) / (D / 2) instead of v h. People on ETH, Hotel and Zara01 turn, so
+  // their net displacement falls short of the straight line; fitted on Hotel's future steps,
+  // checked on ETH and Zara01 (docs/prediction.md). 0 is the plain constant-velocity mean.
+  double heading_diffusion = 0.0075;  ///< D, rad^2/s
   double horizon = 3.0;        ///< s
   double horizon_step = 0.1;   ///< s, one LiDAR frame
 
@@ -46,6 +52,9 @@ struct PredictorConfig {
     v("velocity_deviation", velocity_deviation,
       "standard deviation of a lasting change of velocity over the horizon, relative to the speed "
       "(covariance + (c h |v|)^2 at h s ahead)");
+    v("heading_diffusion", heading_diffusion,
+      "diffusion of a walker's heading, which shortens the mean's travel to v (1 - exp(-D h/2)) / (D/2) "
+      "at h s ahead, rad^2/s (0: straight constant velocity)");
     v("horizon", horizon, "how far ahead predict_horizon() looks, s");
     v("horizon_step", horizon_step, "time between the samples of predict_horizon(), s");
   }
@@ -63,8 +72,8 @@ inline bool accepted(UpdateStatus s) { return s == UpdateStatus::kStarted || s =
 
 class Predictor {
  public:
-  /// Throws std::invalid_argument for a config that cannot work (negative noise or
-  /// velocity_deviation, horizon_step <= 0).
+  /// Throws std::invalid_argument for a config that cannot work (negative noise,
+  /// velocity_deviation or heading_diffusion, horizon_step <= 0).
   explicit Predictor(const PredictorConfig& config = {});
 
   /// Fuses a position measurement of a track (m, at time t), starting the track if it is new.
@@ -73,16 +82,18 @@ class Predictor {
   UpdateStatus update(TrackId id, Time t, const Eigen::Vector2d& position,
                       const std::optional<Eigen::Matrix2d>& covariance = std::nullopt);
 
-  /// Position and covariance of a track at t: the filter's constant-velocity prediction with
-  /// the lasting velocity deviation added (PredictorConfig::velocity_deviation); nullopt for
-  /// an unknown track.
+  /// Position and covariance of a track at t: the filter's state carried forward with the
+  /// heading diffusion's shortened travel (PredictorConfig::heading_diffusion) and the
+  /// filter's covariance plus the lasting velocity deviation
+  /// (PredictorConfig::velocity_deviation); nullopt for an unknown track.
   std::optional<PositionPrediction> predict(TrackId id, Time t) const;
   /// Samples at t_now + k * horizon_step for k = 1 .. round(horizon / horizon_step); empty for
   /// an unknown track.
   std::vector<PositionPrediction> predict_horizon(TrackId id, Time t_now) const;
 
   /// The track's filter (its state and covariance at its last measurement), or nullptr. Its
-  /// own predict() leaves out the velocity deviation: use Predictor::predict.
+  /// own predict() is straight constant velocity without the velocity deviation: use
+  /// Predictor::predict.
   const ConstantVelocityEkf* find(TrackId id) const;
   /// Forgets a track; false if it was unknown.
   bool drop(TrackId id);
@@ -92,8 +103,9 @@ class Predictor {
  private:
   /// The track (nullptr if unknown); throws if t is not a valid query time for it.
   const ConstantVelocityEkf* checked(TrackId id, Time t) const;
-  /// The filter's prediction at t >= its time, plus (c (t - time) |v|)^2 on each axis.
-  PositionPrediction with_velocity_deviation(const ConstantVelocityEkf& track, Time t) const;
+  /// The person at t >= the track's time: the heading diffusion's mean, the filter's
+  /// covariance plus (c (t - time) |v|)^2 on each axis.
+  PositionPrediction person_at(const ConstantVelocityEkf& track, Time t) const;
 
   PredictorConfig config_;
   Eigen::Matrix2d default_measurement_covariance_;

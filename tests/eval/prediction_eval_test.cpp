@@ -56,7 +56,9 @@ TEST(PredictionEval, CutsEveryRunOfConsecutiveRows) {
 
 TEST(PredictionEval, BothPredictorsAreExactOnAStraightWalk) {
   const auto windows = cut_windows({straight_track(1, 0, 40)}, 10, 0.04);
-  const PredictionMetrics m = evaluate_prediction(windows, prediction::PredictorConfig{});
+  prediction::PredictorConfig straight;
+  straight.heading_diffusion = 0.0;  // its mean turns nowhere: what a straight walk is
+  const PredictionMetrics m = evaluate_prediction(windows, straight);
   EXPECT_EQ(m.windows, 21u);
   ASSERT_EQ(m.ekf_error_m.size(), 12u);
   EXPECT_LT(m.cv_ade_m, 1e-9);
@@ -168,27 +170,26 @@ TEST(PredictionEval, CalibrationRejectsWhatItCannotMeasure) {
 // The recorded ETH/UCY files as `stepaside eval prediction` runs them: the noise calibrated on
 // each file's observed steps, then the default Predictor (docs/prediction.md has the figures).
 // The target is coverage_95 in [0.90, 0.98] at every step and ADE/FDE no worse than
-// constant velocity on every file; velocity_deviation was fitted on Hotel only. Per step:
-//   ETH (both periods) 0.909 .. 0.951, Hotel 0.904 .. 0.979, Zara01 0.941 .. 0.946. Zara01's
-// spline-smooth tracks make the last displacement the best linear predictor: the EKF's FDE
-// there is 0.8 mm (0.09%) over CV's, which the bound allows and pins.
+// constant velocity on every file; velocity_deviation was fitted on Hotel, heading_diffusion
+// is the largest that keeps every file's coverage inside the target. Per step:
+//   ETH 0.907 .. 0.956 (true period) and 0.907 .. 0.953 (0.4 s), Hotel 0.903 .. 0.980,
+//   Zara01 0.942 .. 0.946. Zara01's FDE is 0.946 against CV's 0.952.
 // Walking people (speed > kWalkingSpeed) are bounded on their own too: a model can reach 95%
 // overall with huge ellipses for walkers and too small ones for standing people. They are at
 // 0.876 .. 0.952 (ETH's last steps and Hotel's first are under 0.90): the bound pins that.
 struct RealFile {
   const char* file;
   double seconds_per_frame;
-  double max_fde_ratio_to_cv;
 };
 
 TEST(PredictionEval, RecordedPedestrians) {
   const fs::path root = fs::path(STEPASIDE_SHARED_DIR) / "data/pedestrians";
   if (!fs::exists(root)) GTEST_SKIP() << "reference recordings not found at " << root << " (../shared is absent)";
   const RealFile files[] = {
-      {"eth/biwi_eth.txt", 0.4 / 6.0, 1.0},  // the true period
-      {"eth/biwi_eth.txt", 0.04, 1.0},       // the conventional 0.4 s per row
-      {"hotel/biwi_hotel.txt", 0.04, 1.0},
-      {"zara01/crowds_zara01.txt", 0.04, 1.001},
+      {"eth/biwi_eth.txt", 0.4 / 6.0},  // the true period
+      {"eth/biwi_eth.txt", 0.04},       // the conventional 0.4 s per row
+      {"hotel/biwi_hotel.txt", 0.04},
+      {"zara01/crowds_zara01.txt", 0.04},
   };
   for (const RealFile& f : files) {
     const std::string name = std::string(f.file) + " at " + std::to_string(f.seconds_per_frame) + " s/frame";
@@ -201,7 +202,7 @@ TEST(PredictionEval, RecordedPedestrians) {
     const PredictionMetrics m = evaluate_prediction(windows, config);
     EXPECT_GT(m.windows, 300u) << name;
     EXPECT_LE(m.ekf_ade_m, m.cv_ade_m) << name;
-    EXPECT_LE(m.ekf_fde_m, f.max_fde_ratio_to_cv * m.cv_fde_m) << name;
+    EXPECT_LE(m.ekf_fde_m, m.cv_fde_m) << name;
     for (std::size_t k = 0; k < m.coverage_95.size(); ++k) {
       EXPECT_GE(m.coverage_95[k], 0.90) << name << " step " << k + 1;
       EXPECT_LE(m.coverage_95[k], 0.98) << name << " step " << k + 1;

@@ -10,6 +10,7 @@ namespace stepaside::prediction {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A person walking along +x at 1 m/s, seen at 10 Hz from t = 0 to t = 1 s.
 Predictor walking_person(TrackId id = 3) {
@@ -118,6 +119,11 @@ TEST(Predictor, RejectsConfigsThatCannotWork) {
   EXPECT_THROW(Predictor{config}, std::invalid_argument);
   config.velocity_deviation = kNaN;
   EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.heading_diffusion = -0.01;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config.heading_diffusion = kInf;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
 }
 
 // The lasting velocity deviation widens a walker's ellipse by c h |v| on each axis, on top of
@@ -125,6 +131,7 @@ TEST(Predictor, RejectsConfigsThatCannotWork) {
 TEST(Predictor, VelocityDeviationGrowsWithSpeedAndHorizon) {
   PredictorConfig config;
   config.velocity_deviation = 0.1;
+  config.heading_diffusion = 0.0;  // the straight mean, to compare with the filter's
   Predictor predictor(config);
   for (int k = 0; k <= 20; ++k) {
     predictor.update(1, 0.1 * k, Eigen::Vector2d(1.5 * 0.1 * k, 0.0));  // walks at 1.5 m/s
@@ -140,7 +147,7 @@ TEST(Predictor, VelocityDeviationGrowsWithSpeedAndHorizon) {
     EXPECT_NEAR(walker.covariance(0, 0) - walker_filter.covariance(0, 0), added, 1e-12);
     EXPECT_NEAR(walker.covariance(1, 1) - walker_filter.covariance(1, 1), added, 1e-12);
     EXPECT_NEAR(walker.covariance(0, 1), walker_filter.covariance(0, 1), 1e-12);
-    EXPECT_EQ(walker.mean, walker_filter.mean);  // the mean stays constant velocity
+    EXPECT_EQ(walker.mean, walker_filter.mean);  // without heading diffusion: constant velocity
     const PositionPrediction stander = *predictor.predict(2, t);
     EXPECT_NEAR(stander.covariance(0, 0), predictor.find(2)->predict(t).covariance(0, 0), 1e-6);
   }
@@ -153,6 +160,30 @@ TEST(Predictor, VelocityDeviationGrowsWithSpeedAndHorizon) {
   Predictor off(config);
   for (int k = 0; k <= 20; ++k) off.update(1, 0.1 * k, Eigen::Vector2d(1.5 * 0.1 * k, 0.0));
   EXPECT_EQ(off.predict(1, 5.0)->covariance, off.find(1)->predict(5.0).covariance);
+}
+
+// A walker whose heading diffuses travels, on average, v (1 - exp(-D h/2)) / (D/2) along
+// their velocity in h s: less than v h, never sideways, and the covariance is not touched.
+TEST(Predictor, HeadingDiffusionShortensTheMeanAlongTheWalk) {
+  PredictorConfig config;
+  config.heading_diffusion = 0.2;
+  Predictor predictor(config);
+  for (int k = 0; k <= 20; ++k) predictor.update(1, 0.1 * k, Eigen::Vector2d(1.0 + 1.2 * 0.1 * k, 0.5));
+  const ConstantVelocityEkf& filter = *predictor.find(1);
+  for (const double h : {0.5, 3.0, 10.0}) {
+    const PositionPrediction p = *predictor.predict(1, 2.0 + h);
+    const double travel = (1.0 - std::exp(-0.1 * h)) / 0.1;
+    const Eigen::Vector2d expected = filter.position() + travel * filter.velocity();
+    EXPECT_NEAR(p.mean.x(), expected.x(), 1e-12) << h;
+    EXPECT_NEAR(p.mean.y(), expected.y(), 1e-12) << h;
+    EXPECT_LT(p.mean.x(), filter.predict(2.0 + h).mean.x()) << h;  // short of the straight line
+    EXPECT_NEAR(p.covariance(0, 0) - filter.predict(2.0 + h).covariance(0, 0),
+                std::pow(config.velocity_deviation * h * filter.velocity().norm(), 2), 1e-12);
+  }
+  // The mean never walks back: its travel tends to v / (D/2) = 12 m from the last position.
+  EXPECT_NEAR(predictor.predict(1, 1000.0)->mean.x(), filter.position().x() + filter.velocity().x() / 0.1, 1e-6);
+  // At the last measurement the prediction is the filter's position.
+  EXPECT_EQ(predictor.predict(1, 2.0)->mean, filter.position());
 }
 
 }  // namespace
