@@ -270,7 +270,7 @@ nlohmann::json RunReportBuilder::cycle_json(const pipeline::CycleDiagnostics& cy
   if (!cycle.planner_status.empty()) j["planner"] = cycle.planner_status;
   if (cycle.avoidance) {
     j["avoidance"] = avoidance_json(*cycle.avoidance, cycle.field_goal);
-    const int field = field_snapshot(cycle.t, controller.pipeline().avoidance_costmap(), controller.pipeline().potential_field());
+    const int field = field_snapshot(cycle.t, controller.pipeline().local_costmap(), controller.pipeline().potential_field());
     if (field >= 0) j["field"] = field;
   }
   return j;

@@ -62,8 +62,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
       watchdog_(perception_->needed_streams(), config.sensor_timeout),
       predictor_(config.prediction),
       risk_(config.risk),
-      static_costmap_(config.costmap),
-      avoidance_costmap_(config.costmap),
+      local_costmap_(config.costmap),
       field_(config.potential_field),
       selector_(config.avoidance_point),
       teb_(config.teb),
@@ -179,18 +178,16 @@ void Pipeline::record_came_from(const Pose2& robot) {
   came_from_.erase(came_from_.begin(), came_from_.begin() + static_cast<std::ptrdiff_t>(keep_from));
 }
 
-void Pipeline::select_avoidance_point(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                                       behavior::BehaviorInput& input) {
-  const std::vector<prediction::PredictedPerson> people = prediction::predicted_people(predictor_, ids, t);
-  avoidance_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), people);
-  field_.compute(avoidance_costmap_, people, previous_field_goal_);
+  field_.compute(local_costmap_, people, previous_field_goal_);
   previous_field_goal_ = field_.goal();
   planning::AvoidanceRequest request;
   request.robot = robot.t;
   request.previous_point = previous_avoidance_point_;
   request.came_from = came_from_;
   request.people = people;
-  planning::AvoidanceChoice choice = selector_.select(avoidance_costmap_, field_, request);
+  planning::AvoidanceChoice choice = selector_.select(local_costmap_, field_, request);
   previous_avoidance_point_ = choice.point;
   // The robot walks there without turning: backward or sideways is free (section IV-C).
   input.avoidance_point = Pose2(choice.point, robot.yaw);
@@ -225,15 +222,13 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   if (follow_path) update_global_path(t, robot, *decision.target);
   else if (!decision.navigating) global_path_.clear();
 
-  static_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), {});
-
   planning::TebRequest request;
   request.now = t;
   request.start = robot;
   request.velocity = perception_->velocity();
   request.goal = *decision.target;
   // Nothing static within the local map: free space (the distance field would be +inf).
-  if (std::isfinite(static_costmap_.static_field().distance(robot.t))) request.field = &static_costmap_.static_field();
+  if (std::isfinite(local_costmap_.static_field().distance(robot.t))) request.field = &local_costmap_.static_field();
   if (follow_path && global_path_.size() >= 2) {
     // TEB plans to a local goal on the global path (teb_local_planner's
     // max_global_plan_lookahead_dist), facing along it, with via-points up to it.
@@ -341,10 +336,15 @@ Command Pipeline::step(Time t) {
   diagnostics_.time_to_conflict = input.time_to_conflict;
   diagnostics_.timings.prediction = ms_since(stage);
 
-  // The avoidance point, while a conflict is predicted or the robot is still yielding.
+  // The local map (section IV-B, Fig. 4), and the avoidance point while a conflict is predicted
+  // or the robot is still yielding: only then are the people swept into the map.
   stage = Clock::now();
-  if (proactive_ && (input.risk || behavior_.state() == behavior::State::kAvoiding)) {
-    select_avoidance_point(t, robot, ids, input);
+  const bool avoid = proactive_ && (input.risk || behavior_.state() == behavior::State::kAvoiding);
+  std::vector<prediction::PredictedPerson> people;
+  if (avoid) people = prediction::predicted_people(predictor_, ids, t);
+  local_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), people);
+  if (avoid) {
+    select_avoidance_point(robot, people, input);
   } else {
     previous_avoidance_point_.reset();
     previous_field_goal_.reset();

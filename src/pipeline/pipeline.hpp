@@ -61,8 +61,9 @@ class Pipeline {
 
   const CycleDiagnostics& diagnostics() const { return diagnostics_; }
   const behavior::ConflictManager& behavior() const { return behavior_; }
-  /// The fused map and the field of the last cycle in which the avoidance stage ran.
-  const planning::LocalCostmap& avoidance_costmap() const { return avoidance_costmap_; }
+  /// The local map of the last cycle (its people swept in only when the avoidance stage ran)
+  /// and the field of the last cycle in which the avoidance stage ran.
+  const planning::LocalCostmap& local_costmap() const { return local_costmap_; }
   const planning::PotentialField& potential_field() const { return field_; }
   const PipelineConfig& config() const { return config_; }
 
@@ -70,7 +71,7 @@ class Pipeline {
   void feed(const char* stream, Time t);
   void update_tracks(Time t);
   std::vector<StampedPose> robot_future(Time t, const Pose2& robot) const;
-  void select_avoidance_point(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+  void select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                               behavior::BehaviorInput& input);
   void update_global_path(Time t, const Pose2& robot, const Pose2& goal);
   Command plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision,
@@ -86,7 +87,9 @@ class Pipeline {
 
   prediction::Predictor predictor_;
   prediction::ConflictRisk risk_;
-  planning::LocalCostmap static_costmap_, avoidance_costmap_;
+  // One map per cycle: its static layer is the TEB's obstacle field, and the avoidance stage
+  // adds the people (the static distance transform is computed once).
+  planning::LocalCostmap local_costmap_;
   planning::PotentialField field_;
   planning::AvoidancePointSelector selector_;
   std::unique_ptr<planning::GlobalPlanner> global_planner_;
