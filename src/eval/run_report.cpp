@@ -188,7 +188,19 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
   const Time keep_from = data.time - 0.25;
   recent_poses_.erase(recent_poses_.begin(),
                       std::find_if(recent_poses_.begin(), recent_poses_.end(), [&](const StampedPose& p) { return p.t >= keep_from; }));
-  if (!data.lidar_frames.empty()) {
+  // The points to draw, with their label (0 static, > 0 dynamic). In full perception they are
+  // the pipeline's: placed by its odometry and labelled by its free-space test. Otherwise the
+  // newest frame with the simulator's labels, each point placed with the true pose at its time.
+  std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept;
+  const bool pipeline_points = pipeline && pipeline->pipeline().config().perception == "full";
+  const auto in_band = [&](const Eigen::Vector3d& w) { return w.z() > config_.floor_height && w.z() < config_.top_height; };
+  if (pipeline_points && !data.lidar_frames.empty()) {
+    const pipeline::PerceptionFrontEnd& perception = pipeline->pipeline().perception();
+    for (const Eigen::Vector3d& w : perception.static_points())
+      if (in_band(w)) kept.emplace_back(w, kLabelStatic);
+    for (const Eigen::Vector3d& w : perception.dynamic_points())
+      if (in_band(w)) kept.emplace_back(w, 1);
+  } else if (!data.lidar_frames.empty()) {
     const PointFrame& f = data.lidar_frames.back();
     // Place candidate points (a few times the display budget, evenly thinned) with the pose at
     // their own time; keep what stands between floor and ceiling (seen from above, those
@@ -196,22 +208,34 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
     const std::size_t candidates = 4 * static_cast<std::size_t>(config_.max_points_per_frame);
     const std::size_t step = std::max<std::size_t>(1, f.points.size() / std::max<std::size_t>(1, candidates));
     TrajectoryCursor trajectory(recent_poses_, truth.T_world_base);
-    std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept;
     for (std::size_t k = 0; k < f.points.size(); k += step) {
       const LidarPoint& p = f.points[k];
       const Pose3 T_world_lidar = trajectory.at(f.stamp + p.dt) * T_base_lidar_;
       const Eigen::Vector3d w = T_world_lidar * Eigen::Vector3d(p.x, p.y, p.z);
-      if (w.z() > config_.floor_height && w.z() < config_.top_height) kept.emplace_back(w, p.label);
+      if (in_band(w)) kept.emplace_back(w, p.label);
     }
-    const std::size_t n = kept.size();
-    const std::size_t stride = std::max<std::size_t>(1, (n + config_.max_points_per_frame - 1) / config_.max_points_per_frame);
+  }
+  if (!kept.empty()) {
+    // Dynamic points are few and they matter: all of them (up to the budget) go first, the
+    // static ones are thinned evenly to what is left of it.
+    std::stable_partition(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; });
+    const std::size_t budget = static_cast<std::size_t>(config_.max_points_per_frame);
+    const std::size_t dynamic = static_cast<std::size_t>(
+        std::count_if(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; }));
     std::string xy, labels;
-    for (std::size_t i = 0; i < n; i += stride) {
-      const auto& [w, label] = kept[i];
-      append_hundredths(xy, w.x());
-      append_hundredths(xy, w.y());
-      labels += static_cast<char>(std::clamp(label, 0, 255));
-    }
+    const auto append = [&](std::size_t from, std::size_t to, std::size_t room) {
+      const std::size_t n = to - from;
+      if (n == 0 || room == 0) return;
+      const std::size_t stride = std::max<std::size_t>(1, (n + room - 1) / room);
+      for (std::size_t i = from; i < to; i += stride) {
+        const auto& [w, label] = kept[i];
+        append_hundredths(xy, w.x());
+        append_hundredths(xy, w.y());
+        labels += static_cast<char>(std::clamp(label, 0, 255));
+      }
+    };
+    append(0, dynamic, budget);
+    append(dynamic, kept.size(), budget - std::min(dynamic, budget));
     frame["lidar"] = {{"xy", base64(xy)}, {"labels", base64(labels)}};
   }
   // The cycle stepped on this period's data (the controller has already been stepped), once it
@@ -223,11 +247,11 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
 nlohmann::json RunReportBuilder::cycle_json(const pipeline::CycleDiagnostics& cycle, const PipelineController& controller) {
   if (data_["pipeline"].is_null()) {
     const pipeline::PipelineConfig& pc = controller.pipeline().config();
-    // Which label colours the LiDAR points: the diagnostics carry no per-point detection label
-    // yet, so the points keep the simulator's ground truth in every perception mode.
+    // Which label colours the LiDAR points: the pipeline's own detection in full perception,
+    // the simulator's ground truth otherwise (truth perception uses those labels itself).
     data_["pipeline"] = {{"perception", pc.perception},
                          {"strategy", pc.strategy},
-                         {"lidar_labels", "truth"},
+                         {"lidar_labels", pc.perception == "full" ? "pipeline" : "truth"},
                          {"infeasible_threshold", pc.potential_field.infeasible_threshold},
                          {"safety_radius", pc.risk.safety_radius},
                          {"states", {behavior::to_string(behavior::State::kIdle),

@@ -140,11 +140,12 @@ void FullPerception::perceive(const PointFrame& frame, const lio::OdometryFrame&
   }
   // The static obstacles: what is not dynamic, within the robot's height band and reach.
   static_points_.clear();
+  dynamic_points_.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (out.detection.dynamic[i]) continue;
     const Eigen::Vector3f& p = cloud.points[i];
-    if (p.z() < min_height_ || p.z() > max_height_ || (p - cloud.origins[i]).norm() > reach_) continue;
-    static_points_.push_back(p.cast<double>());
+    if ((p - cloud.origins[i]).norm() > reach_) continue;
+    if (out.detection.dynamic[i]) dynamic_points_.push_back(p.cast<double>());
+    else if (p.z() >= min_height_ && p.z() <= max_height_) static_points_.push_back(p.cast<double>());
   }
 }
 

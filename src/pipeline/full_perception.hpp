@@ -59,6 +59,8 @@ class FullPerception final : public PerceptionFrontEnd {
   Command velocity() const override { return velocity_; }
   std::vector<PersonObservation> take_people() override;
   const std::vector<Eigen::Vector3d>& static_points() const override { return static_points_; }
+  /// The points the free-space test marked dynamic.
+  const std::vector<Eigen::Vector3d>& dynamic_points() const override { return dynamic_points_; }
   std::string stop_reason() const override { return stop_reason_; }
   double odometry_ms() const override { return odometry_ms_; }
   double perception_ms() const override { return perception_ms_; }
@@ -85,7 +87,7 @@ class FullPerception final : public PerceptionFrontEnd {
   std::deque<StampedPose> trajectory_;
   Command velocity_;
   std::vector<PersonObservation> people_;
-  std::vector<Eigen::Vector3d> static_points_;
+  std::vector<Eigen::Vector3d> static_points_, dynamic_points_;
   std::string stop_reason_ = "odometry initialising: no LiDAR frame yet";
   double odometry_ms_ = 0.0, perception_ms_ = 0.0;
   Counters counters_;

@@ -78,6 +78,9 @@ class PerceptionFrontEnd {
   virtual std::vector<PersonObservation> take_people() = 0;
   /// Static obstacle points (map frame, m) of the newest LiDAR frame within `reach` of the robot.
   virtual const std::vector<Eigen::Vector3d>& static_points() const = 0;
+  /// The newest LiDAR frame's points that this front end takes for moving things (map frame,
+  /// m; within `reach`, at any height): what the report colours dynamic.
+  virtual const std::vector<Eigen::Vector3d>& dynamic_points() const = 0;
   /// Non-empty when the estimate cannot be trusted (e.g. the odometry diverged): the robot stops.
   virtual std::string stop_reason() const = 0;
 

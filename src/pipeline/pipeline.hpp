@@ -61,6 +61,8 @@ class Pipeline {
 
   const CycleDiagnostics& diagnostics() const { return diagnostics_; }
   const behavior::ConflictManager& behavior() const { return behavior_; }
+  /// The front end `config.perception` chose, as of the last cycle (its points, pose, timings).
+  const PerceptionFrontEnd& perception() const { return *perception_; }
   /// The local map of the last cycle (its people swept in only when the avoidance stage ran)
   /// and the field of the last cycle in which the avoidance stage ran.
   const planning::LocalCostmap& local_costmap() const { return local_costmap_; }

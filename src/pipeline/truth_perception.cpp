@@ -42,13 +42,14 @@ void TruthPerception::update(Time) {
   if (!pending_frame_ || trajectory_.empty()) return;
   const auto start = std::chrono::steady_clock::now();
   static_points_.clear();
+  dynamic_points_.clear();
   const std::vector<StampedPose> trajectory(trajectory_.begin(), trajectory_.end());
   for (const LidarPoint& pt : pending_frame_->points) {
-    if (pt.label != kLabelStatic) continue;
+    if (pt.label < kLabelStatic) continue;  // no ground truth: neither
     const Eigen::Vector3d p_lidar(pt.x, pt.y, pt.z);
     if (!p_lidar.allFinite() || p_lidar.norm() > reach_) continue;
     const Pose3 T_map_lidar = perception::pose_at(trajectory, pending_frame_->stamp + pt.dt) * T_base_lidar_;
-    static_points_.push_back(T_map_lidar * p_lidar);
+    (pt.label == kLabelStatic ? static_points_ : dynamic_points_).push_back(T_map_lidar * p_lidar);
   }
   pending_frame_.reset();
   perception_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -27,6 +27,8 @@ class TruthPerception final : public PerceptionFrontEnd {
   Command velocity() const override { return velocity_; }
   std::vector<PersonObservation> take_people() override;
   const std::vector<Eigen::Vector3d>& static_points() const override { return static_points_; }
+  /// The points the simulator labelled as a person's.
+  const std::vector<Eigen::Vector3d>& dynamic_points() const override { return dynamic_points_; }
   std::string stop_reason() const override { return {}; }
   double odometry_ms() const override { return 0.0; }
   double perception_ms() const override { return perception_ms_; }
@@ -37,7 +39,7 @@ class TruthPerception final : public PerceptionFrontEnd {
   std::deque<StampedPose> trajectory_;
   Command velocity_;
   std::optional<PointFrame> pending_frame_;
-  std::vector<Eigen::Vector3d> static_points_;
+  std::vector<Eigen::Vector3d> static_points_, dynamic_points_;
   std::vector<PersonObservation> people_;
   double perception_ms_ = 0.0;
 };

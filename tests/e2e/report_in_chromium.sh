@@ -4,7 +4,9 @@
 # reports all three; `#selftest=a,b` also requires layers a and b to have something to show).
 #   - the demo (passive controller): the replay without pipeline layers;
 #   - stationary_single with the proactive pipeline: a person walks at the standing robot, so
-#     the tracks, the potential field, the candidates, x* and the band must all be drawn.
+#     the tracks, the potential field, the candidates, x* and the band must all be drawn;
+#   - the same in full perception (LiDAR and IMU only): the points the pipeline's free-space
+#     test marked dynamic must be drawn too.
 # usage: report_in_chromium.sh STEPASIDE_BINARY SOURCE_DIR WORK_DIR
 set -euo pipefail
 bin=$1 src=$2 work=$3
@@ -37,3 +39,5 @@ check() {
 check demo demo.yaml "#selftest" --duration 6
 check proactive stationary_single.yaml "#selftest=lidar,tracks,ellipses,field,candidates,avoidance,band" \
   --controller proactive --duration 8
+check proactive-full stationary_single.yaml "#selftest=lidar,dynamic,tracks,avoidance" \
+  --controller proactive --perception full --duration 8
