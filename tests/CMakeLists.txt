@@ -50,3 +50,10 @@ add_test(NAME dds_closed_loop
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/dds_closed_loop.sh $<TARGET_FILE:stepaside>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros2)
 set_tests_properties(dds_closed_loop PROPERTIES LABELS integration TIMEOUT 120)
+
+# A ROS 2 bag written by the npm libraries (tests/node/write_bag.mjs) from a full-perception
+# corridor run replays through `stepaside replay` to the same tracks as the in-process run.
+add_test(NAME bag_replay_matches_in_process_run
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/check_bag_replay.sh $<TARGET_FILE:stepaside>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bag_replay)
+set_tests_properties(bag_replay_matches_in_process_run PROPERTIES LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77)
