@@ -100,6 +100,35 @@ TEST(BenchSuite, WritesEveryRunAndReportsAFailingRunInsteadOfStopping) {
   EXPECT_THAT(html, ::testing::Not(HasSubstr("http")));  // self-contained
 }
 
+// `stepaside bench --config`: the settings reach every pipeline run, and each run keeps its own
+// perception mode. A risk that must hold for 10 s before it rises never rises in this 3 s run,
+// so the proactive robot that yields with the defaults stands still.
+TEST(BenchSuite, PipelineSettingsReachEveryRun) {
+  const fs::path dir = fs::temp_directory_path() / "stepaside_bench_config_test";
+  fs::remove_all(dir);
+  const Suite suite = tiny_suite(dir / "suite");
+  BenchOptions o;
+  o.seeds = 1;
+  o.controllers = {"proactive"};
+  o.perceptions = {"truth"};
+  o.reports = false;
+  o.progress = false;
+  o.out_dir = dir / "defaults";
+  const BenchResult defaults = run_bench(suite, o);
+  o.out_dir = dir / "configured";
+  o.pipeline.risk.rise_time = 10.0;
+  o.pipeline.perception = "full";  // the run's own mode (truth) wins
+  const BenchResult configured = run_bench(suite, o);
+  ASSERT_EQ(defaults.runs.size(), 1u);
+  ASSERT_EQ(configured.runs.size(), 1u);
+  ASSERT_TRUE(defaults.runs[0].ok) << defaults.runs[0].error;
+  ASSERT_TRUE(configured.runs[0].ok) << configured.runs[0].error;
+  EXPECT_EQ(configured.runs[0].perception, "truth");
+  EXPECT_GE(defaults.runs[0].metrics["avoidance_episodes"].get<int>(), 1);
+  EXPECT_EQ(configured.runs[0].metrics["avoidance_episodes"].get<int>(), 0);
+  EXPECT_EQ(configured.runs[0].metrics["time_yielding_s"].get<double>(), 0.0);
+}
+
 TEST(BenchSuite, RejectsOptionsThatCannotWork) {
   const Suite suite = tiny_suite(fs::temp_directory_path() / "stepaside_bench_options");
   BenchOptions o;
