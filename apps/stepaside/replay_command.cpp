@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "commands.hpp"
 #include "formats/yaml_config.hpp"
@@ -19,6 +20,7 @@ struct ReplayArgs {
   std::optional<std::filesystem::path> config;
   std::optional<std::string> lidar_topic, imu_topic, odometry_topic, perception;
   std::optional<bool> accel_in_g;
+  std::vector<double> initial_pose, goal;
 };
 
 void run_replay(const ReplayArgs& args) {
@@ -29,6 +31,8 @@ void run_replay(const ReplayArgs& args) {
   if (args.odometry_topic) c.odometry_topic = *args.odometry_topic;
   if (args.perception) c.pipeline.perception = *args.perception;
   if (args.accel_in_g) c.imu_accel_in_g = *args.accel_in_g;
+  if (!args.initial_pose.empty()) c.initial_pose = args.initial_pose;
+  if (!args.goal.empty()) c.goal = args.goal;
   const nlohmann::json s = ros2::replay_bag(args.bag, c, args.out);
   fmt::print("replay {}: LiDAR {} ({} used, {} dropped), IMU {} ({} used, {} dropped), odometry {} ({} used, {} dropped)\n",
              args.bag.string(), s["topics"]["lidar"].get<std::string>(), s["lidar"]["used"].get<std::size_t>(),
@@ -58,6 +62,10 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--odometry-topic", args->odometry_topic, "External odometry topic (default: detected; none: not used)");
   cmd->add_option("--perception", args->perception, "Pipeline perception mode (truth needs odometry)");
   cmd->add_option("--accel-in-g", args->accel_in_g, "IMU acceleration is in g (true for the Livox driver)");
+  cmd->add_option("--initial-pose", args->initial_pose,
+                  "X Y Z YAW: where the base stands at the bag's first LiDAR frame (full perception's odometry starts there)")
+      ->expected(4);
+  cmd->add_option("--goal", args->goal, "X Y YAW: the goal to drive to (default: hold the start pose)")->expected(3);
   cmd->callback([args] { run_replay(*args); });
 }
 

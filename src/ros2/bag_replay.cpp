@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -26,6 +27,7 @@ namespace stepaside::ros2 {
 namespace {
 
 constexpr double kStandardGravity = 9.80665;
+constexpr double kMaxStampJump = 3600.0;  // s past the replay's clock: a stamp beyond is unusable
 constexpr std::string_view kPointCloud2 = "sensor_msgs/msg/PointCloud2", kImu = "sensor_msgs/msg/Imu",
                            kOdometry = "nav_msgs/msg/Odometry";
 
@@ -65,6 +67,16 @@ std::string resolve(const formats::McapReader& r, const std::string& configured,
       fmt::format("replay: the bag has no {} topic (looked for {})", what, fmt::join(schemas, " or ")));
 }
 
+// The cycle's tracks for diagnostics.jsonl: id, filtered position and velocity.
+nlohmann::json tracks_json(const pipeline::CycleDiagnostics& d) {
+  nlohmann::json tracks = nlohmann::json::array();
+  for (const auto& tr : d.tracks)
+    tracks.push_back({{"id", tr.id},
+                      {"p", {tr.position.x(), tr.position.y()}},
+                      {"v", {tr.velocity.x(), tr.velocity.y()}}});
+  return tracks;
+}
+
 formats::foxglove::SceneUpdate tracks_scene(const pipeline::CycleDiagnostics& d, double t, const std::string& frame) {
   formats::foxglove::SceneUpdate u;
   u.deletions.push_back({t, formats::foxglove::SceneEntityDeletion::kAll, ""});
@@ -97,6 +109,10 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
   if (!(config.control_period > 0.0 && config.control_period <= 10.0))
     throw std::invalid_argument("replay: control_period must be in (0, 10] s");
   if (!config.goal.empty() && config.goal.size() != 3) throw std::invalid_argument("replay: goal must be [x, y, yaw]");
+  if (!config.initial_pose.empty() &&
+      (config.initial_pose.size() != 4 ||
+       !std::all_of(config.initial_pose.begin(), config.initial_pose.end(), [](double x) { return std::isfinite(x); })))
+    throw std::invalid_argument("replay: initial_pose must be [x, y, z, yaw], finite");
   formats::McapReader reader = formats::McapReader::open(bag);
   const std::string lidar_topic =
       resolve(reader, config.lidar_topic, {kCustomMsgSchemaName, kPointCloud2}, "LiDAR", false);
@@ -110,8 +126,10 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
   const double accel_scale = config.imu_accel_in_g ? kStandardGravity : 1.0;
   StreamCount lidar, imu, odometry;
   std::size_t dropped_points = 0, cycles = 0, stopped_cycles = 0;
-  std::optional<double> epoch, next_step;
-  bool task_set = false;
+  std::optional<double> epoch;
+  std::int64_t next_cycle = 0;  ///< the next cycle runs at next_cycle * control_period
+  std::optional<double> newest;  ///< the newest usable stamp, relative s
+  bool initial_pose_set = false;
 
   std::filesystem::create_directories(out_dir);
   std::ofstream diagnostics(out_dir / "diagnostics.jsonl");
@@ -125,13 +143,11 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
       out.add_channel(out.add_schema(scene.name, "jsonschema", scene.text), "/stepaside/tracks", "json");
   const std::string& frame = config.map_frame;
 
+  // Every cycle due before a message stamped t, i.e. at most t - kCycleStampTolerance.
   auto step_until = [&](double t) {
-    while (next_step && *next_step <= t) {
-      const double ts = *next_step;
-      if (!task_set && !config.goal.empty()) {
-        pipe.set_task(Task::go_to(Pose2(config.goal[0], config.goal[1], config.goal[2])), ts);
-        task_set = true;
-      }
+    if (!epoch) return;
+    for (double ts = static_cast<double>(next_cycle) * config.control_period; ts + kCycleStampTolerance < t;
+         ts = static_cast<double>(++next_cycle) * config.control_period) {
       const Command cmd = pipe.step(ts);
       const auto& d = pipe.diagnostics();
       ++cycles;
@@ -147,22 +163,28 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
                                     {"command", {d.command.vx, d.command.vy, d.command.wz}},
                                     {"state", behavior::to_string(d.state)},
                                     {"stop_reason", d.stop_reason},
-                                    {"tracks", d.tracks.size()},
+                                    {"tracks", tracks_json(d)},
                                     {"step_ms", d.timings.total}}
                          .dump()
                   << "\n";
-      *next_step += config.control_period;
     }
   };
 
-  // A stamp (absolute s) on the replay's clock; nullopt when unusable.
+  // A stamp (absolute s) on the replay's clock; nullopt when unusable. The first one fixes the
+  // epoch, and the Pipeline starts then, as the simulator's starts before its first period.
   auto relative = [&](double stamp) -> std::optional<double> {
     if (!std::isfinite(stamp) || stamp < 0.0) return std::nullopt;
     if (!epoch) {
       epoch = std::floor(stamp);
-      next_step = stamp - *epoch + config.control_period;
+      const double t = stamp - *epoch;
+      next_cycle = static_cast<std::int64_t>(std::floor(t / config.control_period)) + 1;
+      if (!config.goal.empty()) pipe.set_task(Task::go_to(Pose2(config.goal[0], config.goal[1], config.goal[2])), t);
     }
-    return stamp - *epoch;
+    const double t = stamp - *epoch;
+    // A stamp far past the clock is a broken one (stepping up to it would run for ever).
+    if (t > static_cast<double>(next_cycle) * config.control_period + kMaxStampJump) return std::nullopt;
+    if (!newest || t > *newest) newest = t;
+    return t;
   };
 
   auto drop = [](StreamCount& s, const std::string& why) {
@@ -200,6 +222,15 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
         if (!t) return drop(lidar, "bad stamp");
         step_until(*t);
         f.stamp = *t;
+        // The odometry starts with the first frame (the IMU before it only waits in a queue),
+        // so that is when the base stands at initial_pose.
+        if (!initial_pose_set && !config.initial_pose.empty()) {
+          const auto& p = config.initial_pose;
+          pipe.set_initial_pose(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ())),
+                                      Eigen::Vector3d(p[0], p[1], p[2])),
+                                f.stamp);
+        }
+        initial_pose_set = true;
         dropped_points += dropped;
         pipe.push_points(f);
       } else if (stream == &imu) {
@@ -238,6 +269,8 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
       spdlog::error("replay: {} (replayed what came before)", input_error);
     }
   }
+  // The bag's last period ends with its newest stamp: its cycle runs too.
+  if (newest) step_until(*newest + 2.0 * kCycleStampTolerance);
   out.close();
 
   nlohmann::json transitions = nlohmann::json::array();

@@ -3,7 +3,12 @@
 // (livox_ros_driver2/CustomMsg or sensor_msgs/PointCloud2 with per-point time, sensor_msgs/Imu,
 // optionally nav_msgs/Odometry as external odometry). Topics come from the config or are
 // detected by schema name. Messages are fed in log-time order with their header stamps, and the
-// Pipeline steps every control period of that clock, exactly as `stepaside node` would live.
+// Pipeline steps every control period of that clock, exactly as `stepaside node` would live:
+// the first stamp fixes the epoch (its whole second), cycles fall on multiples of the period
+// since it, and the cycle at t runs once a message stamped after t arrives (or the bag ends), so
+// everything stamped up to t (within kCycleStampTolerance) is in it. That is how the simulator's closed
+// loop feeds the Pipeline too (a period's data, then the step at its end), so a bag of a
+// simulated run replays to the same perception as the run itself (tests/node/check_bag_replay.sh).
 //
 // Writes DIR/summary.json (topics, per-stream message counts with how many were dropped and
 // why, cycles, safety stops, behaviour transitions), DIR/diagnostics.jsonl (one line per
@@ -29,6 +34,7 @@ struct ReplayConfig {
   bool imu_accel_in_g = true;  ///< the Livox driver's unit
   double control_period = 0.1; ///< s
   std::vector<double> goal;    ///< [x, y, yaw] to go to; empty: stay
+  std::vector<double> initial_pose;  ///< [x, y, z, yaw] of the base at the first LiDAR frame; empty: the odometry's own start
   std::string map_frame = "odom";  ///< frame of the odometry's poses (and of the tracks written out)
   pipeline::PipelineConfig pipeline;
 
@@ -40,10 +46,17 @@ struct ReplayConfig {
     v("imu_accel_in_g", imu_accel_in_g, "linear_acceleration is in g (Livox driver) and is scaled by 9.80665");
     v("control_period", control_period, "Pipeline cycle period on the bag's clock, s");
     v("goal", goal, "[x, y, yaw] in the odometry frame to go to; empty: hold the start pose");
+    v("initial_pose", initial_pose,
+      "[x, y, z, yaw] of the base in the map frame at the first LiDAR frame (full perception's odometry starts there); "
+      "empty: the odometry initialises itself from a static period");
     v("map_frame", map_frame, "frame of the odometry's poses and of the tracks in run.mcap");
     v("pipeline", pipeline, "the Pipeline");
   }
 };
+
+/// A cycle due at t takes the messages stamped up to t + this: stamps are quantised to ns and
+/// absolute seconds in a double carry about 0.2 us, so a message meant for t may read a hair late.
+inline constexpr double kCycleStampTolerance = 1e-4;  // s
 
 /// Replays `bag` into `out_dir`; returns the summary. Throws formats::FormatError for a file
 /// that cannot be read at all, std::invalid_argument for topics that cannot be resolved.

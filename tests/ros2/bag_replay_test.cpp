@@ -5,7 +5,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "formats/format_error.hpp"
 #include "formats/mcap_reader.hpp"
@@ -45,6 +50,7 @@ struct BagOptions {
   bool livox = false;
   bool corrupt_frame = false;
   bool second_cloud_topic = false;
+  bool moving = false;  ///< the odometry's x = seconds since t0 (1 m/s), and one last sample at t0 + 2 s
 };
 
 // 2 s from t0 = 1000 s: LiDAR at 10 Hz, IMU at 200 Hz, odometry at 50 Hz (standing still).
@@ -71,6 +77,7 @@ fs::path write_bag(const fs::path& dir, const BagOptions& o) {
       formats::ros2::Odometry od;
       od.header.stamp = m.header.stamp;
       od.header.frame_id = "odom";
+      if (o.moving) od.pose.position.x() = t - t0;
       w.write(odom_ch, ns, ns, formats::ros2::encode(od));
     }
     if (k % 20 == 0) {
@@ -81,6 +88,13 @@ fs::path write_bag(const fs::path& dir, const BagOptions& o) {
       else
         w.write(lidar_ch, ns, ns, formats::ros2::encode(formats::ros2::to_point_cloud2(wall_frame(t), "livox_frame")));
     }
+  }
+  if (o.moving) {
+    formats::ros2::Odometry od;
+    od.header.stamp = formats::ros2::Time::from_seconds(t0 + 2.0);
+    od.header.frame_id = "odom";
+    od.pose.position.x() = 2.0;
+    w.write(odom_ch, 1002000000000ull, 1002000000000ull, formats::ros2::encode(od));
   }
   w.close();
   return path;
@@ -133,6 +147,70 @@ TEST(BagReplay, AmbiguousOrMissingTopicsAreRefusedByName) {
   EXPECT_NO_THROW(replay_bag(bag, c, dir / "out"));
   c.imu_topic = "/nope";
   EXPECT_THROW(replay_bag(bag, c, dir / "out"), std::invalid_argument);
+}
+
+std::vector<nlohmann::json> diagnostics(const fs::path& out) {
+  std::ifstream in(out / "diagnostics.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+TEST(BagReplay, EachCycleTakesWhatIsStampedUpToItAndTheBagsEndStepsTheLastPeriod) {
+  // The bag runs from 1000.0 to 1002.0 s, the odometry at 1 m/s: cycles at 0.1, 0.2, ... 2.0 s
+  // after the epoch (1000 s), and the one at t already holds the odometry stamped t (x = t); the
+  // last, at 2.0 s, runs when the bag ends, no message coming after it.
+  const fs::path dir = temp_dir("grid");
+  const auto s = replay_bag(write_bag(dir, {.moving = true}), {}, dir / "out");
+  const auto lines = diagnostics(dir / "out");
+  ASSERT_EQ(lines.size(), 20u);
+  EXPECT_EQ(s["cycles"], 20u);
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const double t = 0.1 * double(k + 1);
+    EXPECT_NEAR(lines[k]["t"].get<double>(), t, 1e-9);
+    EXPECT_NEAR(lines[k]["robot"][0].get<double>(), t, 1e-6) << "cycle at " << t;
+  }
+  EXPECT_TRUE(lines.back()["tracks"].is_array());
+}
+
+TEST(BagReplay, AStampFarAheadIsDroppedInsteadOfSteppingUpToIt) {
+  const fs::path dir = temp_dir("jump");
+  const fs::path bag = dir / "in.mcap";
+  {
+    formats::McapWriter w(bag);
+    const auto pc2 = formats::ros2::point_cloud2_schema(), imu = formats::ros2::imu_schema();
+    const auto lidar_ch = w.add_channel(w.add_schema(pc2.name, "ros2msg", pc2.text), "/livox/lidar", "cdr");
+    const auto imu_ch = w.add_channel(w.add_schema(imu.name, "ros2msg", imu.text), "/livox/imu", "cdr");
+    for (int k = 0; k < 10; ++k) {
+      const double t = 1000.0 + 0.1 * k;
+      const auto ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
+      w.write(lidar_ch, ns, ns, formats::ros2::encode(formats::ros2::to_point_cloud2(wall_frame(t), "livox_frame")));
+      formats::ros2::Imu m;
+      // One sample 30 years late (a broken clock): stepping 10 Hz up to it would never end.
+      m.header.stamp = formats::ros2::Time::from_seconds(k == 5 ? t + 1e9 : t);
+      m.linear_acceleration = {0.0, 0.0, 1.0};
+      w.write(imu_ch, ns, ns, formats::ros2::encode(m));
+    }
+    w.close();
+  }
+  ReplayConfig c;
+  c.odometry_topic = "none";
+  const auto s = replay_bag(bag, c, dir / "out");
+  EXPECT_EQ(s["imu"]["dropped"], 1u);
+  EXPECT_EQ(s["imu"]["used"], 9u);
+  EXPECT_LE(s["cycles"].get<std::size_t>(), 10u);
+}
+
+TEST(BagReplay, AnInitialPoseThatIsNotXYZYawIsRefused) {
+  const fs::path dir = temp_dir("initial_pose");
+  const fs::path bag = write_bag(dir, {});
+  ReplayConfig c;
+  c.initial_pose = {0.0, 0.0, 0.3};
+  EXPECT_THROW(replay_bag(bag, c, dir / "out"), std::invalid_argument);
+  c.initial_pose = {0.0, 0.0, 0.3, std::nan("")};
+  EXPECT_THROW(replay_bag(bag, c, dir / "out"), std::invalid_argument);
+  c.initial_pose = {1.0, 2.0, 0.3, 0.5};
+  EXPECT_NO_THROW(replay_bag(bag, c, dir / "out"));
 }
 
 TEST(BagReplay, AFileThatIsNotMcapIsAFormatError) {
