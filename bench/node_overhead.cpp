@@ -1,6 +1,7 @@
 // What `stepaside node` adds per control cycle over the in-process Pipeline (issue 8: <= 1 ms):
-// taking the DDS samples (Cyclone deserialises on take), converting them to Pipeline inputs
-// and publishing the twist, odometry, markers and state. The Pipeline's own push_* and step are
+// taking the DDS samples (Cyclone deserialises a PointCloud2 on take; a Livox CustomMsg is
+// taken as its CDR bytes and decoded by livox_cdr), converting them to Pipeline inputs and
+// publishing the twist, odometry, markers and state. The Pipeline's own push_* and step are
 // excluded: the time is the node's own account (NodeStats::overhead_ms), reported through
 // manual timing. The robot's side is simulated beforehand (the 8 m corridor of the DDS
 // closed-loop test, a MID360 frame of about 20,000 points, the IMU and the true odometry per

@@ -1,10 +1,13 @@
 #include "ros2/dds.hpp"
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 #include <fmt/format.h>
 
 #include <cctype>
 #include <cstdlib>
 #include <memory>
+#include <string>
 
 namespace stepaside::ros2 {
 
@@ -103,6 +106,47 @@ int take(dds_entity_t reader, void** samples, dds_sample_info_t* infos, int max,
 
 void return_loan(dds_entity_t reader, void** samples, int n) {
   if (n > 0) dds_return_loan(reader, samples, n);
+}
+
+std::size_t take_cdr(dds_entity_t reader, std::string_view topic, const std::function<void(std::string_view)>& f) {
+  constexpr std::uint32_t kBatch = 16;
+  std::size_t count = 0;
+  for (;;) {
+    ddsi_serdata* samples[kBatch] = {nullptr};
+    dds_sample_info_t infos[kBatch];
+    const dds_return_t n = dds_takecdr(reader, samples, kBatch, infos, DDS_ANY_STATE);
+    check(n, "dds_takecdr", topic);
+    if (n <= 0) return count;
+    struct Refs {  // released even when f throws
+      ddsi_serdata** s;
+      dds_return_t n;
+      ~Refs() {
+        for (dds_return_t i = 0; i < n; ++i)
+          if (s[i]) ddsi_serdata_unref(s[i]);
+      }
+    } refs{samples, n};
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || !samples[i]) continue;
+      // A view of the serialised form; Cyclone's own serdata holds it in one piece.
+      const std::uint32_t size = ddsi_serdata_size(samples[i]);
+      ddsrt_iovec_t iov;
+      ddsi_serdata* held = ddsi_serdata_to_ser_ref(samples[i], 0, size, &iov);
+      struct View {
+        ddsi_serdata* d;
+        const ddsrt_iovec_t* iov;
+        ~View() { ddsi_serdata_to_ser_unref(d, iov); }
+      } view{held, &iov};
+      if (iov.iov_len >= size) {
+        f(std::string_view(static_cast<const char*>(iov.iov_base), size));
+      } else {  // a serdata kept in pieces: copy it out whole
+        std::string copy(size, '\0');
+        ddsi_serdata_to_ser(samples[i], 0, size, copy.data());
+        f(copy);
+      }
+      ++count;
+    }
+    if (n < static_cast<dds_return_t>(kBatch)) return count;
+  }
 }
 
 }  // namespace detail

@@ -13,6 +13,7 @@
 //   ros2::Reader<sensor_msgs_msg_dds__Imu_> imu(p, sensor_msgs_msg_dds__Imu__desc, "/livox/imu",
 //                                               ros2::QosProfile::sensor_data());
 //   imu.take([&](const sensor_msgs_msg_dds__Imu_& m) { ... });
+//   lidar.take_cdr([&](std::string_view cdr) { ... });  // the bytes, not deserialised
 //
 // Every failing DDS call throws DdsError naming the call, the topic and Cyclone's reason.
 
@@ -20,6 +21,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -91,6 +93,9 @@ void check(dds_return_t rc, std::string_view call, std::string_view topic);
 /// Takes up to `max` loaned samples; returns their count (0 when none).
 int take(dds_entity_t reader, void** samples, dds_sample_info_t* infos, int max, std::string_view topic);
 void return_loan(dds_entity_t reader, void** samples, int n);
+/// Takes every sample as it came off the wire (dds_takecdr) and calls `f` with its CDR bytes,
+/// encapsulation header included; returns how many.
+std::size_t take_cdr(dds_entity_t reader, std::string_view topic, const std::function<void(std::string_view)>& f);
 }  // namespace detail
 
 /// A DataWriter of the generated type T (its descriptor must describe T).
@@ -150,6 +155,14 @@ class Reader {
         }
       if (n < kBatch) return count;
     }
+  }
+  /// As take(), but `f(std::string_view cdr)` gets each sample's serialised bytes (XCDR1 with
+  /// the 4-byte encapsulation header, as in a bag) instead of Cyclone's deserialised T. For
+  /// types with long sequences of structs (Livox CustomMsg), where Cyclone's field-by-field
+  /// deserialisation and freeing cost more than decoding the bytes in one pass ourselves.
+  template <class F>
+  std::size_t take_cdr(F&& f) {
+    return detail::take_cdr(reader_.handle(), name_, f);
   }
   dds_entity_t handle() const { return reader_.handle(); }
   const std::string& topic() const { return name_; }

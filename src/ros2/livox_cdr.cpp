@@ -1,7 +1,11 @@
 #include "ros2/livox_cdr.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "formats/cdr_reader.hpp"
 #include "formats/cdr_writer.hpp"
@@ -10,8 +14,23 @@
 namespace stepaside::ros2 {
 
 namespace {
-// offset_time + x, y, z + reflectivity, tag, line: the fewest bytes one point can take.
-constexpr std::size_t kMinPointBytes = 4 + 3 * 4 + 3;
+
+// A CustomPoint in XCDR1: uint32 offset_time at 0, float32 x, y, z at 4, 8, 12, uint8
+// reflectivity, tag, line at 16, 17, 18; the next point's uint32 aligns to 4, so points lie 20
+// bytes apart (the sequence's elements start 4-aligned after its uint32 count) and the last one
+// ends 19 bytes in.
+constexpr std::size_t kPointStride = 20;
+constexpr std::size_t kPointBytes = 19;
+
+template <class T>
+T load(const char* p, bool swap) {
+  static_assert(sizeof(T) == 4);
+  std::uint32_t u;
+  std::memcpy(&u, p, 4);
+  if (swap) u = __builtin_bswap32(u);
+  return std::bit_cast<T>(u);
+}
+
 }  // namespace
 
 PointFrame decode_livox_custom_msg(std::string_view cdr, std::size_t* dropped) {
@@ -25,26 +44,30 @@ PointFrame decode_livox_custom_msg(std::string_view cdr, std::size_t* dropped) {
   r.get<std::uint8_t>("lidar_id");
   std::uint8_t rsvd[3];
   r.get_array(rsvd, 3, "rsvd");
-  const std::uint32_t n = r.get_sequence_size("points", kMinPointBytes);
-  f.points.reserve(n);
-  std::size_t bad = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    LidarPoint p;
-    const std::uint32_t offset = r.get<std::uint32_t>("points.offset_time");
-    p.x = r.get<float>("points.x");
-    p.y = r.get<float>("points.y");
-    p.z = r.get<float>("points.z");
-    p.intensity = r.get<std::uint8_t>("points.reflectivity");
-    r.get<std::uint8_t>("points.tag");
-    p.line = r.get<std::uint8_t>("points.line");
-    p.dt = static_cast<float>(1e-9 * offset);
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      ++bad;
-      continue;
-    }
-    f.points.push_back(p);
+  const std::uint32_t n = r.get_sequence_size("points", kPointBytes);
+  // The points are read in one pass at their fixed offsets (per-field reads cost more than the
+  // rest of a node cycle at 20k points); the bytes they need are checked first.
+  if (n > 0 && r.remaining() < kPointStride * (n - 1) + kPointBytes)
+    r.fail("points", fmt::format("{} points need {} bytes, {} left", n, kPointStride * (n - 1) + kPointBytes,
+                                 r.remaining()));
+  const char* at = cdr.data() + (cdr.size() - r.remaining());
+  const bool swap = (cdr[1] == 0) != (std::endian::native == std::endian::big);  // byte 1: 0 big-, 1 little-endian
+  f.points.resize(n);
+  std::size_t kept = 0;
+  for (std::uint32_t i = 0; i < n; ++i, at += kPointStride) {
+    LidarPoint& p = f.points[kept];
+    p.x = load<float>(at + 4, swap);
+    p.y = load<float>(at + 8, swap);
+    p.z = load<float>(at + 12, swap);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    p.dt = static_cast<float>(1e-9 * load<std::uint32_t>(at, swap));
+    p.intensity = static_cast<std::uint8_t>(at[16]);
+    p.line = static_cast<std::uint8_t>(at[18]);
+    p.label = kLabelUnknown;
+    ++kept;
   }
-  if (dropped) *dropped = bad;
+  f.points.resize(kept);
+  if (dropped) *dropped = n - kept;
   return f;
 }
 

@@ -14,9 +14,11 @@ namespace stepaside::ros2 {
 
 inline constexpr std::string_view kCustomMsgSchemaName = "livox_ros_driver2/msg/CustomMsg";
 
-/// The frame (stamp = timebase in s, dt = offset_time). Throws formats::FormatError for a
-/// truncated buffer or a point count the bytes cannot hold; points with non-finite coordinates
-/// are dropped and counted in `dropped`.
+/// The frame (stamp = timebase in s, dt = offset_time, intensity = reflectivity, line kept,
+/// label unknown), from the bytes of a bag or of the wire (Reader::take_cdr), little- or
+/// big-endian. Throws formats::FormatError for a truncated buffer or a point count the bytes
+/// cannot hold; points with non-finite coordinates are dropped and counted in `dropped`;
+/// `point_num` is not trusted (the sequence is what arrived).
 PointFrame decode_livox_custom_msg(std::string_view cdr, std::size_t* dropped = nullptr);
 
 /// The frame as the driver would publish it (intensity as reflectivity, label not carried).

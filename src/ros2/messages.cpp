@@ -62,28 +62,6 @@ formats::ros2::PointCloud2 from_dds(const sensor_msgs_msg_dds__PointCloud2_& m) 
   return c;
 }
 
-PointFrame livox_to_frame(const livox_ros_driver2_msg_dds__CustomMsg_& m, std::size_t* dropped) {
-  PointFrame f;
-  f.stamp = 1e-9 * static_cast<double>(m.timebase);
-  f.points.reserve(m.points._length);
-  std::size_t bad = 0;
-  for (std::uint32_t i = 0; i < m.points._length; ++i) {
-    const auto& p = m.points._buffer[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      ++bad;
-      continue;
-    }
-    LidarPoint q;
-    q.x = p.x, q.y = p.y, q.z = p.z;
-    q.intensity = p.reflectivity;
-    q.dt = static_cast<float>(1e-9 * p.offset_time);
-    q.line = p.line;
-    f.points.push_back(q);
-  }
-  if (dropped) *dropped = bad;
-  return f;
-}
-
 std::optional<ImuSample> imu_from_dds(const sensor_msgs_msg_dds__Imu_& m, double accel_scale) {
   if (!finite(m.angular_velocity) || !finite(m.linear_acceleration)) return std::nullopt;
   ImuSample s;

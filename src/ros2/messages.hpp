@@ -27,12 +27,6 @@ namespace stepaside::ros2 {
 /// Throws FormatError for a null field name.
 formats::ros2::PointCloud2 from_dds(const sensor_msgs_msg_dds__PointCloud2_& m);
 
-/// A Livox CustomMsg as a frame: stamp = timebase (absolute ns -> s), dt = offset_time (ns),
-/// intensity = reflectivity, line kept, label unknown. Points with non-finite coordinates are
-/// dropped and counted in `dropped`; `point_num` disagreeing with the sequence is not trusted
-/// (the sequence is what arrived).
-PointFrame livox_to_frame(const livox_ros_driver2_msg_dds__CustomMsg_& m, std::size_t* dropped = nullptr);
-
 /// An IMU sample with the accelerometer multiplied by `accel_scale` (9.80665 for the Livox
 /// driver, whose linear_acceleration is in g); nullopt for a non-finite reading or stamp.
 std::optional<ImuSample> imu_from_dds(const sensor_msgs_msg_dds__Imu_& m, double accel_scale);

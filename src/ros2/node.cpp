@@ -11,6 +11,7 @@
 #include "formats/format_error.hpp"
 #include "formats/ros2_point_cloud.hpp"
 #include "ros2/dds.hpp"
+#include "ros2/livox_cdr.hpp"
 #include "ros2/messages.hpp"
 
 namespace stepaside::ros2 {
@@ -210,10 +211,16 @@ struct Ros2Node::Impl {
         }
       });
     if (livox_in)
-      livox_in->take([&](const livox_ros_driver2_msg_dds__CustomMsg_& m) {
-        std::size_t dropped = 0;
-        PointFrame f = livox_to_frame(m, &dropped);
-        push_frame(stats, std::move(f), dropped);
+      // The bytes, decoded in one pass: Cyclone's own deserialisation walks each of a frame's
+      // ~20k CustomPoints field by field and frees them the same way (1 ms a frame).
+      livox_in->take_cdr([&](std::string_view cdr) {
+        try {
+          std::size_t dropped = 0;
+          PointFrame f = decode_livox_custom_msg(cdr, &dropped);
+          push_frame(stats, std::move(f), dropped);
+        } catch (const formats::FormatError& e) {
+          reject(stats, "CustomMsg that does not decode", e.what());
+        }
       });
     imu_in.take([&](const sensor_msgs_msg_dds__Imu_& m) {
       auto s = imu_from_dds(m, accel_scale);

@@ -4,10 +4,14 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <limits>
+#include <string_view>
+#include <vector>
 #include <thread>
 #include <unistd.h>
 
 #include "ros2/dds.hpp"
+#include "ros2/livox_cdr.hpp"
 #include "ros2/messages.hpp"
 
 namespace stepaside::ros2 {
@@ -66,6 +70,52 @@ TEST(Dds, TwistTravelsBetweenParticipants) {
   EXPECT_DOUBLE_EQ(got->vx, 0.5);
   EXPECT_DOUBLE_EQ(got->vy, -0.25);
   EXPECT_DOUBLE_EQ(got->wz, 0.1);
+}
+
+// The node takes Livox frames as the bytes off the wire and decodes them itself.
+TEST(Dds, ALivoxCustomMsgTakenAsBytesDecodesToPerPointTime) {
+  const std::uint32_t domain = 100 + static_cast<std::uint32_t>((::getpid() + 71) % 100);
+  Participant a(domain), b(domain);
+  Writer<livox_ros_driver2_msg_dds__CustomMsg_> w(a, livox_ros_driver2_msg_dds__CustomMsg__desc, "/livox/lidar",
+                                                  QosProfile::default_profile());
+  Reader<livox_ros_driver2_msg_dds__CustomMsg_> r(b, livox_ros_driver2_msg_dds__CustomMsg__desc, "/livox/lidar",
+                                                  QosProfile::sensor_data());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (w.matched() == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(w.matched(), 1u);
+  PointFrame f;
+  f.stamp = 1765800012.5;
+  for (int i = 0; i < 1000; ++i) {
+    LidarPoint p;
+    p.x = 1.f + 0.01f * i, p.y = -0.5f, p.z = 0.25f;
+    p.intensity = static_cast<float>(i % 256);
+    p.dt = 1e-4f * static_cast<float>(i);
+    p.line = static_cast<std::uint8_t>(i % 4);
+    f.points.push_back(p);
+  }
+  f.points[7].z = std::numeric_limits<float>::infinity();
+  CustomMsgOut out;
+  to_dds(f, "livox_frame", out);
+  w.write(out.message);
+  std::vector<PointFrame> got;
+  std::size_t dropped = 0;
+  WaitSet ws(b);
+  ws.attach(r.handle());
+  while (got.empty() && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(std::chrono::milliseconds(100));
+    r.take_cdr([&](std::string_view cdr) { got.push_back(decode_livox_custom_msg(cdr, &dropped)); });
+  }
+  ASSERT_EQ(got.size(), 1u);
+  const PointFrame& back = got.front();
+  EXPECT_EQ(dropped, 1u);  // the infinite point
+  ASSERT_EQ(back.points.size(), 999u);
+  EXPECT_NEAR(back.stamp, 1765800012.5, 1e-6);
+  EXPECT_FLOAT_EQ(back.points[500].x, f.points[501].x);
+  EXPECT_NEAR(back.points[500].dt, f.points[501].dt, 1e-9);
+  EXPECT_EQ(back.points[500].intensity, f.points[501].intensity);
+  EXPECT_EQ(back.points[500].line, f.points[501].line);
+  EXPECT_EQ(back.points[500].label, kLabelUnknown);  // a real driver knows no labels
 }
 
 TEST(Dds, ABestEffortWriterDoesNotMatchAReliableReader) {

@@ -51,22 +51,15 @@ TEST(Messages, PointCloud2WithALyingPointStepIsAFormatError) {
   EXPECT_THROW(formats::ros2::from_point_cloud2(from_dds(out.message)), formats::FormatError);
 }
 
-TEST(Messages, LivoxCustomMsgOffsetTimesBecomePerPointTime) {
-  PointFrame f = sample_frame();
-  f.points[3].x = std::numeric_limits<float>::quiet_NaN();
+TEST(Messages, LivoxCustomMsgCarriesTheStampInNsAndOffsetTimes) {
   CustomMsgOut out;
-  to_dds(f, "livox_frame", out);
+  to_dds(sample_frame(), "livox_frame", out);
   EXPECT_EQ(out.message.timebase, 12500000000ull);
+  EXPECT_EQ(out.message.point_num, 5u);
   // dt is a float: 0.04f is 39999999.1 ns.
   EXPECT_NEAR(out.message.points._buffer[4].offset_time, 40000000u, 1u);
-  std::size_t dropped = 0;
-  const PointFrame back = livox_to_frame(out.message, &dropped);
-  EXPECT_EQ(dropped, 1u);
-  ASSERT_EQ(back.points.size(), 4u);
-  EXPECT_DOUBLE_EQ(back.stamp, 12.5);
-  EXPECT_NEAR(back.points[3].dt, 0.04, 1e-7);
-  EXPECT_EQ(back.points[3].line, 0);
-  EXPECT_EQ(back.points[0].label, kLabelUnknown);  // a real driver knows no labels
+  EXPECT_EQ(out.message.points._buffer[4].reflectivity, 40);
+  EXPECT_EQ(out.message.points._buffer[3].line, 3);
 }
 
 TEST(Messages, ImuAccelerationInGIsScaledToMetresPerSecondSquared) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <thread>
@@ -211,6 +212,38 @@ TEST(NodeInputs, EveryImuSampleOfABurstIsTaken) {
   }
   spin_for(node, milliseconds(100));
   EXPECT_EQ(node.stats().imu_samples, 100u);
+}
+
+// With lidar_format livox_custom the node takes the CustomMsg bytes and decodes them itself.
+TEST(NodeInputs, LivoxCustomMsgFramesAreTakenWithTheirNonFinitePointsCounted) {
+  const std::uint32_t domain = test_domain(6);
+  Ros2NodeConfig c = truth_config(domain);
+  c.lidar_format = "livox_custom";
+  Ros2Node node(c, nullptr);
+  Participant robot(domain);
+  Writer<livox_ros_driver2_msg_dds__CustomMsg_> lidar(robot, livox_ros_driver2_msg_dds__CustomMsg__desc, "/livox/lidar",
+                                                      QosProfile::default_profile());
+  const auto deadline = Clock::now() + milliseconds(5000);
+  while (lidar.matched() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
+  ASSERT_EQ(lidar.matched(), 1u);
+  CustomMsgOut out;
+  for (int k = 0; k < 3; ++k) {
+    PointFrame f;
+    f.stamp = kT0 + k * kPeriod;
+    for (int i = 0; i < 100; ++i) {
+      LidarPoint p;
+      p.x = 4.0f, p.y = 0.01f * static_cast<float>(i), p.z = i == 50 ? std::nanf("") : 0.5f;
+      p.dt = static_cast<float>(kPeriod * i / 100);
+      f.points.push_back(p);
+    }
+    to_dds(f, "livox_frame", out);
+    lidar.write(out.message);
+  }
+  const auto until = Clock::now() + milliseconds(2000);
+  while (node.stats().lidar_frames < 3 && Clock::now() < until) node.spin_once(milliseconds(10));
+  EXPECT_EQ(node.stats().lidar_frames, 3u);
+  EXPECT_EQ(node.stats().dropped_points, 3u);
+  EXPECT_EQ(node.stats().rejected, 0u);
 }
 
 TEST(NodeConfig, ANonPositiveSilenceTimeoutIsRefused) {
