@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -11,8 +10,6 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "formats/map_server.hpp"
@@ -33,13 +30,6 @@ struct NodeArgs {
   std::optional<int> domain;
   std::optional<std::filesystem::path> stats;
 };
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 void run_node(const NodeArgs& args) {
   ros2::Ros2NodeConfig config;
@@ -68,26 +58,9 @@ void run_node(const NodeArgs& args) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 
-  const ros2::NodeStats& s = node.stats();
-  const double median = percentile(s.overhead_ms, 0.5), p99 = percentile(s.overhead_ms, 0.99);
-  fmt::print("node: {} cycles, {} LiDAR frames ({} points dropped), {} IMU samples, {} odometry, {} goals, {} "
-             "messages rejected\n",
-             s.cycles, s.lidar_frames, s.dropped_points, s.imu_samples, s.odometry, s.goals, s.rejected);
-  fmt::print("node: its own time per cycle (DDS, conversion, publishing; Pipeline excluded): median {:.3f} ms, "
-             "p99 {:.3f} ms\n",
-             median, p99);
-  if (args.stats) {
-    const nlohmann::json j = {{"cycles", s.cycles},
-                              {"lidar_frames", s.lidar_frames},
-                              {"imu_samples", s.imu_samples},
-                              {"odometry", s.odometry},
-                              {"goals", s.goals},
-                              {"rejected", s.rejected},
-                              {"dropped_points", s.dropped_points},
-                              {"overhead_ms_median", median},
-                              {"overhead_ms_p99", p99}};
-    std::ofstream(*args.stats) << j.dump(2) << "\n";
-  }
+  // The counters go to stdout whether it ended on a signal or --duration.
+  fmt::print("{}", ros2::describe(node.stats()));
+  if (args.stats) std::ofstream(*args.stats) << ros2::to_json(node.stats()).dump(2) << "\n";
 }
 
 }  // namespace
@@ -96,14 +69,23 @@ void add_node_command(CLI::App& app) {
   auto args = std::make_shared<NodeArgs>();
   CLI::App* cmd = app.add_subcommand(
       "node", "Run the Pipeline live on ROS 2 topics over DDS (LiDAR + IMU [+ odometry] in, /cmd_vel out)");
-  cmd->add_option("--config", args->config, "Node configuration YAML (see config/robot.yaml, docs/ros2.md)")
+  cmd->footer(
+      "In: the LiDAR (PointCloud2 or Livox CustomMsg), the IMU, optionally odometry, goals on /goal_pose. Out: "
+      "/cmd_vel, the pose used, the tracks as markers, the avoidance point, the behaviour state. A sensor stale "
+      "against the others, or silence on the wall clock, stops the robot with a zero twist and says why. On exit "
+      "it prints its counters: messages, cycles stopped by the Pipeline (by reason), control periods held by the "
+      "wall-clock watchdog, its own time per cycle.");
+  cmd->add_option("--config", args->config, "Node configuration YAML (sample: config/robot.yaml; keys: docs/ros2.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--duration", args->duration, "Stop after this many seconds of wall time")
+  cmd->add_option("--duration", args->duration,
+                  "Stop after this many seconds of wall time (default: run until Ctrl-C or SIGTERM)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--domain", args->domain, "DDS domain id (overrides the config and ROS_DOMAIN_ID)")
+  cmd->add_option("--domain", args->domain, "DDS domain id (overrides the config's domain_id and ROS_DOMAIN_ID)")
       ->check(CLI::Range(0, 232));
-  cmd->add_option("--stats", args->stats, "Write message counts and the node's own time per cycle to this JSON file");
+  cmd->add_option("--stats", args->stats,
+                  "Also write the exit counters (messages, Pipeline stops by reason, wall-clock watchdog stops, "
+                  "the node's own time per cycle) to this JSON file");
   cmd->callback([args] { run_node(*args); });
 }
 

@@ -163,8 +163,7 @@ struct Ros2Node::Impl {
   /// Logs a change of the stop reason (empty: moving), once per kind of reason: the figures in
   /// parentheses ("lidar stale (0.40 s since ...)") change every cycle of the same stop.
   void note_stop_reason(const std::string& reason, const std::string& when) {
-    const auto kind = [](const std::string& r) { return r.substr(0, r.find(" (")); };
-    if (kind(reason) == kind(last_stop_reason)) return;
+    if (stop_kind(reason) == stop_kind(last_stop_reason)) return;
     if (!reason.empty())
       spdlog::warn("node: {}: stopping: {}", when, reason);
     else if (last_stop_reason != "(start)")
@@ -263,6 +262,10 @@ struct Ros2Node::Impl {
     timed([&] { cmd = pipeline.step(t); });
     ++stats.cycles;
     const pipeline::CycleDiagnostics& d = pipeline.diagnostics();
+    if (!d.stop_reason.empty()) {
+      ++stats.stopped_cycles;
+      ++stats.stop_reasons[stop_kind(d.stop_reason)];
+    }
     cmd_out.write(to_dds(cmd));
     note_stop_reason(d.stop_reason, fmt::format("t={:.2f} s", t));
     const double t_abs = t + *epoch;

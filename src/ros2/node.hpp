@@ -27,20 +27,9 @@
 #include "core/occupancy_grid.hpp"
 #include "pipeline/pipeline.hpp"
 #include "ros2/node_config.hpp"
+#include "ros2/node_stats.hpp"
 
 namespace stepaside::ros2 {
-
-/// What the node received, rejected and spent.
-struct NodeStats {
-  std::size_t lidar_frames = 0, imu_samples = 0, odometry = 0, goals = 0;
-  std::size_t rejected = 0;       ///< messages that could not be used (each logged once per kind)
-  std::size_t dropped_points = 0; ///< non-finite points removed from usable frames
-  std::size_t cycles = 0;
-  std::size_t silence_stops = 0;  ///< control periods held still by the wall-clock watchdog
-  /// Wall ms per cycle spent in the node itself (taking, converting, publishing), without the
-  /// time inside the Pipeline's push_* and step: what the node adds over the in-process Pipeline.
-  std::vector<double> overhead_ms;
-};
 
 class Ros2Node {
  public:

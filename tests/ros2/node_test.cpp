@@ -175,6 +175,9 @@ TEST(NodeStaleness, ALidarDropoutStopsTheRobotWithZeroTwistAndSaysWhy) {
   ASSERT_TRUE(robot.last_cmd);
   EXPECT_FALSE(moving(robot.last_cmd));
   EXPECT_NE(robot.last_state.find("stopped: lidar stale"), std::string::npos) << robot.last_state;
+  EXPECT_GT(node.stats().stop_reasons.count("lidar stale"), 0u);
+  EXPECT_GE(node.stats().stopped_cycles, node.stats().stop_reasons.at("lidar stale"));
+  EXPECT_EQ(node.stats().silence_stops, 0u) << "the sensor clock went on: not a silence";
 }
 
 TEST(NodeStaleness, EverythingFallingSilentStopsOnTheWallClock) {
@@ -190,6 +193,7 @@ TEST(NodeStaleness, EverythingFallingSilentStopsOnTheWallClock) {
   robot.take_outputs();
   EXPECT_EQ(node.stats().cycles, cycles) << "no new sensor time, no Pipeline cycle";
   EXPECT_GT(node.stats().silence_stops, 0u);
+  EXPECT_EQ(node.stats().stop_reasons.count("lidar stale"), 0u) << "no cycle ran, so no stale stream";
   ASSERT_TRUE(robot.last_cmd);
   EXPECT_FALSE(moving(robot.last_cmd));
   EXPECT_NE(robot.last_state.find("stopped: sensors silent (no message for"), std::string::npos) << robot.last_state;
