@@ -57,3 +57,10 @@ add_test(NAME bag_replay_matches_in_process_run
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/check_bag_replay.sh $<TARGET_FILE:stepaside>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bag_replay)
 set_tests_properties(bag_replay_matches_in_process_run PROPERTIES LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# The same over DDS with the person of corridor_single and the node on LiDAR + IMU only
+# (perception: full, Livox CustomMsg): it must yield, reach its goal and not collide.
+add_test(NAME dds_closed_loop_full_perception
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/dds_closed_loop_full.sh $<TARGET_FILE:stepaside>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros2_full)
+set_tests_properties(dds_closed_loop_full_perception PROPERTIES LABELS integration TIMEOUT 240)
