@@ -11,6 +11,8 @@
 #include <memory>
 #include <optional>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "formats/map_server.hpp"
 #include "formats/yaml_config.hpp"
@@ -58,9 +60,20 @@ void run_node(const NodeArgs& args) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 
-  // The counters go to stdout whether it ended on a signal or --duration.
+  // The counters and what the robot did go to stdout whether it ended on a signal or --duration.
   fmt::print("{}", ros2::describe(node.stats()));
-  if (args.stats) std::ofstream(*args.stats) << ros2::to_json(node.stats()).dump(2) << "\n";
+  nlohmann::json transitions = nlohmann::json::array();
+  for (const behavior::Transition& tr : node.pipeline().behavior().transitions()) {
+    fmt::print("node: behaviour at t={:.2f} s: {} -> {} ({})\n", tr.t, behavior::to_string(tr.from),
+               behavior::to_string(tr.to), tr.reason);
+    transitions.push_back({{"t", tr.t}, {"from", behavior::to_string(tr.from)}, {"to", behavior::to_string(tr.to)},
+                           {"reason", tr.reason}});
+  }
+  if (args.stats) {
+    nlohmann::json j = ros2::to_json(node.stats());
+    j["behaviour_transitions"] = transitions;
+    std::ofstream(*args.stats) << j.dump(2) << "\n";
+  }
 }
 
 }  // namespace
@@ -74,7 +87,7 @@ void add_node_command(CLI::App& app) {
       "/cmd_vel, the pose used, the tracks as markers, the avoidance point, the behaviour state. A sensor stale "
       "against the others, or silence on the wall clock, stops the robot with a zero twist and says why. On exit "
       "it prints its counters: messages, cycles stopped by the Pipeline (by reason), control periods held by the "
-      "wall-clock watchdog, its own time per cycle.");
+      "wall-clock watchdog, its own time per cycle, and each behaviour transition with its reason.");
   cmd->add_option("--config", args->config, "Node configuration YAML (sample: config/robot.yaml; keys: docs/ros2.md)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -85,7 +98,7 @@ void add_node_command(CLI::App& app) {
       ->check(CLI::Range(0, 232));
   cmd->add_option("--stats", args->stats,
                   "Also write the exit counters (messages, Pipeline stops by reason, wall-clock watchdog stops, "
-                  "the node's own time per cycle) to this JSON file");
+                  "the node's own time per cycle) and the behaviour transitions to this JSON file");
   cmd->callback([args] { run_node(*args); });
 }
 

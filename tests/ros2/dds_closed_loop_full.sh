@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The paper's corridor (scenarios/corridor_single.yaml: a person walking toward the robot in a
+# 2.2 m corridor) as two processes over DDS on loopback, the node on the robot's own sensors:
+# `stepaside sim --dds` publishes Livox CustomMsg frames and the IMU (no odometry, no people),
+# `stepaside node` runs perception: full on them. Passes when the robot yields to the person
+# (an AVOIDING transition), reaches its goal and collides with nothing.
+# usage: dds_closed_loop_full.sh STEPASIDE_BINARY SOURCE_DIR OUT_DIR
+set -euo pipefail
+bin=$1 src=$2 out=$3
+rm -rf "$out" && mkdir -p "$out"
+domain=$(( 150 + ($$ + 41) % 80 ))
+
+"$bin" node --config "$src/tests/ros2/node_full_perception.yaml" --domain "$domain" --duration 170 \
+  --stats "$out/node_stats.json" > "$out/node.log" 2>&1 &
+node_pid=$!
+stop_node() { kill -INT "$node_pid" 2>/dev/null || true; wait "$node_pid" 2>/dev/null || true; }
+trap stop_node EXIT
+
+# Lockstep: a loaded machine slows the run instead of letting the robot outrun its controller.
+"$bin" sim "$src/scenarios/corridor_single.yaml" --dds --lockstep --lidar-format livox_custom --stop-at-goal \
+  --domain "$domain" --out "$out" 2>&1 | tee "$out/sim.log"
+stop_node
+trap - EXIT
+grep -v "node: goal (" "$out/node.log"
+
+summary="$out/summary.json"
+fail() { echo "FAIL: $*"; cat "$summary"; exit 1; }
+grep -q '"goal_reached": true' "$summary" || fail "the robot did not reach its goal"
+grep -q '"collisions": 0,' "$summary" || fail "the robot collided"
+grep -q '"to": "AVOIDING"' "$out/node_stats.json" || fail "the robot never yielded to the person"
+echo "PASS: full perception over DDS: yielded, reached the goal without collision"
