@@ -88,7 +88,7 @@ void add_eval_prediction_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
   cmd->add_option("--config", args->config,
-                  "YAML with prediction settings (velocity_deviation, motion: ...) to override; the calibration still replaces "
+                  "YAML with prediction settings (velocity_deviation, heading_diffusion, motion: ...) to override; the calibration still replaces "
                   "motion.process_noise and motion.measurement_noise unless --no-calibration")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-calibration", args->no_calibration,
