@@ -4,7 +4,6 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -20,6 +19,7 @@
 #include "formats/ros2_msgs.hpp"
 #include "formats/ros2_point_cloud.hpp"
 #include "pipeline/pipeline.hpp"
+#include "ros2/initial_pose.hpp"
 #include "ros2/livox_cdr.hpp"
 
 namespace stepaside::ros2 {
@@ -109,10 +109,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
   if (!(config.control_period > 0.0 && config.control_period <= 10.0))
     throw std::invalid_argument("replay: control_period must be in (0, 10] s");
   if (!config.goal.empty() && config.goal.size() != 3) throw std::invalid_argument("replay: goal must be [x, y, yaw]");
-  if (!config.initial_pose.empty() &&
-      (config.initial_pose.size() != 4 ||
-       !std::all_of(config.initial_pose.begin(), config.initial_pose.end(), [](double x) { return std::isfinite(x); })))
-    throw std::invalid_argument("replay: initial_pose must be [x, y, z, yaw], finite");
+  const std::optional<Pose3> initial_pose = initial_pose_from(config.initial_pose, "replay: initial_pose");
   formats::McapReader reader = formats::McapReader::open(bag);
   const std::string lidar_topic =
       resolve(reader, config.lidar_topic, {kCustomMsgSchemaName, kPointCloud2}, "LiDAR", false);
@@ -224,12 +221,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
         f.stamp = *t;
         // The odometry starts with the first frame (the IMU before it only waits in a queue),
         // so that is when the base stands at initial_pose.
-        if (!initial_pose_set && !config.initial_pose.empty()) {
-          const auto& p = config.initial_pose;
-          pipe.set_initial_pose(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ())),
-                                      Eigen::Vector3d(p[0], p[1], p[2])),
-                                f.stamp);
-        }
+        if (!initial_pose_set && initial_pose) pipe.set_initial_pose(*initial_pose, f.stamp);
         initial_pose_set = true;
         dropped_points += dropped;
         pipe.push_points(f);

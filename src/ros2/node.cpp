@@ -7,10 +7,12 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "formats/format_error.hpp"
 #include "formats/ros2_point_cloud.hpp"
 #include "ros2/dds.hpp"
+#include "ros2/initial_pose.hpp"
 #include "ros2/livox_cdr.hpp"
 #include "ros2/messages.hpp"
 
@@ -49,6 +51,7 @@ void validate(const Ros2NodeConfig& c) {
   if (!c.odometry_topic.empty()) dds_topic_name(c.odometry_topic);
   for (const std::string* q : {&c.lidar_qos, &c.imu_qos, &c.odometry_qos, &c.goal_qos}) QosProfile::from_name(*q);
   if (c.imu_queue_depth < 1) fail("imu_queue_depth", "must be at least 1");
+  initial_pose_from(c.initial_pose, "node config: initial_pose");
   pipeline::validate(c.pipeline);
 }
 
@@ -84,6 +87,7 @@ struct Ros2Node::Impl {
   std::optional<Clock::time_point> last_arrival;  ///< of any sensor message
   std::optional<Pose2> goal;
   bool task_set = false;
+  std::optional<Pose3> initial_pose;  ///< given to the Pipeline with the first LiDAR frame, then cleared
   std::string last_stop_reason = "(start)";
   std::set<std::string> logged;  ///< rejection kinds already logged
   double pipeline_ms = 0.0;      ///< time inside the Pipeline during this spin
@@ -123,6 +127,7 @@ struct Ros2Node::Impl {
     }
     if (c.clock == "system") epoch = std::floor(system_now());
     if (!c.goal.empty()) goal = Pose2(c.goal[0], c.goal[1], c.goal[2]);
+    initial_pose = initial_pose_from(c.initial_pose, "node config: initial_pose");
   }
 
   static double system_now() {
@@ -195,6 +200,8 @@ struct Ros2Node::Impl {
     frame.stamp = *t;
     stats.dropped_points += dropped;
     ++stats.lidar_frames;
+    // The odometry starts with the first frame (the IMU before it only waits in a queue).
+    if (initial_pose) timed([&] { pipeline.set_initial_pose(*std::exchange(initial_pose, std::nullopt), frame.stamp); });
     timed([&] { pipeline.push_points(frame); });
   }
 

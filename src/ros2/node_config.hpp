@@ -56,6 +56,7 @@ struct Ros2NodeConfig {
   double sensor_silence_timeout = 0.5;
   std::string map;            ///< map_server YAML of the known map (relative to the config file); empty: none
   std::vector<double> goal;   ///< [x, y, yaw] in map_frame to go to at start; empty: wait for goal_topic
+  std::vector<double> initial_pose;  ///< [x, y, z, yaw] of the base in map_frame at the first LiDAR frame; empty: none (ros2/initial_pose.hpp)
 
   pipeline::PipelineConfig pipeline;
 
@@ -87,6 +88,9 @@ struct Ros2NodeConfig {
       "wall time without any sensor message after which the robot stops (zero twist), s");
     v("map", map, "map_server YAML of the known map, relative to this file; empty: open floor");
     v("goal", goal, "[x, y, yaw] in map_frame to go to at start; empty: wait for a goal message");
+    v("initial_pose", initial_pose,
+      "[x, y, z, yaw] of the base in map_frame when the first LiDAR frame arrives (full perception's odometry "
+      "starts there); empty: the odometry initialises itself from a static period, its map frame where the robot stands");
     v("pipeline", pipeline, "the Pipeline (stepaside defaults lists every field)");
   }
 };

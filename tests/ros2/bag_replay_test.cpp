@@ -209,8 +209,27 @@ TEST(BagReplay, AnInitialPoseThatIsNotXYZYawIsRefused) {
   EXPECT_THROW(replay_bag(bag, c, dir / "out"), std::invalid_argument);
   c.initial_pose = {0.0, 0.0, 0.3, std::nan("")};
   EXPECT_THROW(replay_bag(bag, c, dir / "out"), std::invalid_argument);
+}
+
+TEST(BagReplay, FullPerceptionStartsAtTheInitialPoseInsteadOfWaitingForAStaticPeriod) {
+  const fs::path dir = temp_dir("initial_pose_full");
+  const fs::path bag = write_bag(dir, {});
+  ReplayConfig c;
+  c.odometry_topic = "none";
+  c.pipeline.perception = "full";
+  replay_bag(bag, c, dir / "own");
+  EXPECT_NE(diagnostics(dir / "own").front()["stop_reason"].get<std::string>().find("odometry initialising"),
+            std::string::npos);
   c.initial_pose = {1.0, 2.0, 0.3, 0.5};
-  EXPECT_NO_THROW(replay_bag(bag, c, dir / "out"));
+  replay_bag(bag, c, dir / "placed");
+  const auto lines = diagnostics(dir / "placed");
+  ASSERT_FALSE(lines.empty());
+  for (const auto& d : lines)
+    EXPECT_EQ(d["stop_reason"].get<std::string>().find("waiting for a static period"), std::string::npos) << d.dump();
+  const auto& last = lines.back()["robot"];
+  EXPECT_NEAR(last[0].get<double>(), 1.0, 0.05);
+  EXPECT_NEAR(last[1].get<double>(), 2.0, 0.05);
+  EXPECT_NEAR(last[2].get<double>(), 0.5, 0.05);
 }
 
 TEST(BagReplay, AFileThatIsNotMcapIsAFormatError) {

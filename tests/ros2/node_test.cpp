@@ -250,13 +250,36 @@ TEST(NodeInputs, LivoxCustomMsgFramesAreTakenWithTheirNonFinitePointsCounted) {
   EXPECT_EQ(node.stats().rejected, 0u);
 }
 
-TEST(NodeConfig, ANonPositiveSilenceTimeoutIsRefused) {
+// A robot with a known map may start anywhere in it: full perception's odometry starts at
+// initial_pose with the first LiDAR frame instead of waiting for a static period.
+TEST(NodeInputs, FullPerceptionStartsAtTheInitialPose) {
+  const std::uint32_t domain = test_domain(8);
+  Ros2NodeConfig c = truth_config(domain);
+  c.pipeline.perception = "full";
+  c.initial_pose = {1.0, 2.0, 0.3, 0.5};
+  FakeRobot robot(domain);
+  Ros2Node node(c, nullptr);
+  ASSERT_TRUE(robot.connected());
+  drive(node, robot, 1, 4);
+  const pipeline::CycleDiagnostics& d = node.pipeline().diagnostics();
+  EXPECT_EQ(d.stop_reason.find("waiting for a static period"), std::string::npos) << d.stop_reason;
+  EXPECT_NEAR(d.robot.x(), 1.0, 0.05);
+  EXPECT_NEAR(d.robot.y(), 2.0, 0.05);
+  EXPECT_NEAR(d.robot.yaw, 0.5, 0.05);
+}
+
+TEST(NodeConfig, ANonPositiveSilenceTimeoutAndABadInitialPoseAreRefused) {
   Ros2NodeConfig c;
   c.sensor_silence_timeout = 0.0;
   EXPECT_THROW(validate(c), std::invalid_argument);
   Ros2NodeConfig no_queue;
   no_queue.imu_queue_depth = 0;
   EXPECT_THROW(validate(no_queue), std::invalid_argument);
+  Ros2NodeConfig no_yaw;
+  no_yaw.initial_pose = {1.0, 2.0, 0.3};
+  EXPECT_THROW(validate(no_yaw), std::invalid_argument);
+  no_yaw.initial_pose.push_back(std::nan(""));
+  EXPECT_THROW(validate(no_yaw), std::invalid_argument);
 }
 
 }  // namespace
