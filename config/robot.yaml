@@ -26,6 +26,7 @@ control_rate: 10.0
 clock: sensor
 sensor_silence_timeout: 0.5   # s of wall time with no sensor message at all: zero twist until data returns
 map: ""                       # a map_server YAML of the known map, relative to this file
+initial_pose: []              # [x, y, z, yaw] of the base in map_frame at the first LiDAR frame (full perception starts its odometry there); [] = none
 
 pipeline:
   perception: truth           # the robot's odometry for the pose; `full` (LiDAR + IMU) once available
