@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "eval/run_mcap.hpp"
+#include "eval/run_report.hpp"
 #include "eval/sim_run.hpp"
 #include "formats/yaml_config.hpp"
 #include "ros2/dds_sim.hpp"
@@ -34,16 +35,31 @@ struct SimArgs {
 };
 
 // --dds: the robot's sensors and /cmd_vel on ROS 2 topics; someone else drives (stepaside node).
+// The report and run.mcap are the in-process run's without the pipeline's layers: the truth,
+// the LiDAR with its labels, clearances and collisions (the controller is another process).
 void run_dds(const SimArgs& args, const sim::Scenario& sc) {
   ros2::DdsSimConfig c = args.dds_config;
   if (args.domain) c.domain_id = *args.domain;
-  const nlohmann::json s = ros2::run_dds_sim(sc, c, args.out);
+  std::optional<eval::RunReportBuilder> report;
+  std::optional<eval::RunMcapWriter> mcap;
+  if (!args.no_mcap) mcap.emplace(args.out / "run.mcap");
+  const auto on_period = [&](const sim::Simulator& s, const sim::SensorData& d) {
+    if (!report) report.emplace(sc, s.world(), "dds", s.T_base_lidar());
+    report->add(d, s.person_clearances());
+    if (mcap) mcap->add(s, d);
+  };
+  const nlohmann::json s = ros2::run_dds_sim(sc, c, args.out, on_period);
+  if (mcap) mcap->close();
+  const std::filesystem::path report_path = args.out / "report.html";
+  if (report) report->write(report_path, s);
   fmt::print("scenario {} (seed {}) over DDS, {}: {:.1f} s simulated in {:.1f} s\n", sc.name, sc.seed,
              s["pacing"].get<std::string>(), s["duration_s"].get<double>(), s["wall_time_s"].get<double>());
   fmt::print("  commands received: {}   collisions: {}   goal reached: {}\n", s["commands_received"].get<std::size_t>(),
              s["collisions"].get<std::size_t>(),
              s["goal_reached"].get<bool>() ? fmt::format("yes, at {:.1f} s", s["time_to_goal_s"].get<double>()) : "no");
+  if (mcap) fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
   fmt::print("  summary: {}\n", (args.out / "summary.json").string());
+  if (report) fmt::print("report: {}\n", std::filesystem::absolute(report_path).string());
 }
 
 void run_sim(const SimArgs& args) {

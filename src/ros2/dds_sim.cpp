@@ -124,7 +124,8 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 }  // namespace
 
-nlohmann::json run_dds_sim(const sim::Scenario& sc, const DdsSimConfig& config, const std::filesystem::path& out_dir) {
+nlohmann::json run_dds_sim(const sim::Scenario& sc, const DdsSimConfig& config, const std::filesystem::path& out_dir,
+                           const PeriodHook& on_period) {
   validate(config);
   Participant participant(config.domain_id >= 0 ? static_cast<std::uint32_t>(config.domain_id)
                                                 : domain_from_environment());
@@ -160,6 +161,7 @@ nlohmann::json run_dds_sim(const sim::Scenario& sc, const DdsSimConfig& config, 
   while (!sim.done()) {
     const sim::SensorData& data = sim.advance(cmd);
     ++periods;
+    if (on_period) on_period(sim, data);
     const bool goal_due = has_goal && config.publish_goal && data.time - last_goal_sent >= 1.0;
     if (goal_due) last_goal_sent = data.time;
     endpoint.publish(data, goal, goal_due);

@@ -11,11 +11,13 @@
 // (zero velocity), as twist_mux and the Unitree drivers do.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
 
 namespace stepaside::ros2 {
 
@@ -63,8 +65,10 @@ struct DdsSimConfig {
 
 /// Runs the scenario over DDS and writes `out_dir/summary.json` (scenario, seed, collisions with
 /// time and place, minimum clearance to a person, goal reached and when, commands received);
-/// returns that summary.
+/// returns that summary. `on_period`, when given, sees the simulator after every period (the
+/// CLI builds the report and run.mcap from it, as for an in-process run).
+using PeriodHook = std::function<void(const sim::Simulator&, const sim::SensorData&)>;
 nlohmann::json run_dds_sim(const sim::Scenario& scenario, const DdsSimConfig& config,
-                           const std::filesystem::path& out_dir);
+                           const std::filesystem::path& out_dir, const PeriodHook& on_period = {});
 
 }  // namespace stepaside::ros2

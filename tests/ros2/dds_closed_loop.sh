@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Two processes over DDS on loopback, as on a robot: `stepaside sim --dds` publishes the LiDAR,
 # IMU and true odometry of a corridor run and takes /cmd_vel; `stepaside node` runs the Pipeline
-# on those topics. Passes when the robot reaches its goal without a collision. The node's own
+# on those topics. Passes when the robot reaches its goal without a collision (and the simulator
+# wrote its report and run.mcap). The node's own
 # time per cycle (DDS, conversions, publishing) is reported, not asserted: a timing limit in a
 # test fails at random on a loaded machine (it did: 2.6 ms once in four runs); the 1 ms target
 # is read from node_stats.json (`stepaside node --stats`) on a quiet machine.
@@ -31,6 +32,8 @@ fail() { echo "FAIL: $*"; cat "$summary"; exit 1; }
 grep -q '"goal_reached": true' "$summary" || fail "the robot did not reach its goal"
 grep -q '"collisions": 0,' "$summary" || fail "the robot collided"
 grep -q '"commands_received": 0,' "$summary" && fail "the simulator received no /cmd_vel"
+[[ -s "$out/report.html" ]] && grep -q '"controller":"dds"' "$out/report.html" || fail "no report.html of the DDS run"
+[[ -s "$out/run.mcap" ]] || fail "no run.mcap of the DDS run"
 median=$(sed -n 's/.*"overhead_ms_median": \([0-9.e+-]*\).*/\1/p' "$out/node_stats.json")
 [[ -n "$median" ]] || fail "no node statistics"
 echo "PASS: goal reached without collision over DDS; node overhead median ${median} ms per cycle"
