@@ -218,10 +218,9 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
   if (!kept.empty()) {
     // Dynamic points are few and they matter: all of them (up to the budget) go first, the
     // static ones are thinned evenly to what is left of it.
-    std::stable_partition(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; });
+    const auto first_static = std::stable_partition(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; });
     const std::size_t budget = static_cast<std::size_t>(config_.max_points_per_frame);
-    const std::size_t dynamic = static_cast<std::size_t>(
-        std::count_if(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; }));
+    const auto dynamic = static_cast<std::size_t>(first_static - kept.begin());
     std::string xy, labels;
     const auto append = [&](std::size_t from, std::size_t to, std::size_t room) {
       const std::size_t n = to - from;
