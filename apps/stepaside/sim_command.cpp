@@ -1,11 +1,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "commands.hpp"
+#include "core/cpu_time.hpp"
 #include "eval/run_mcap.hpp"
 #include "eval/run_report.hpp"
 #include "eval/sim_run.hpp"
@@ -80,8 +82,10 @@ void run_sim(const SimArgs& args) {
     mcap.emplace(args.out / "run.mcap");
     options.on_period = [&mcap](const sim::Simulator& s, const sim::SensorData& d) { mcap->add(s, d); };
   }
+  const double cpu_start = thread_cpu_seconds();
   const eval::RunResult r = eval::run_scenario(sc, options);
   if (mcap) mcap->close();
+  const double cpu_total = thread_cpu_seconds() - cpu_start;
   const auto& s = r.summary;
   fmt::print("scenario {} (seed {}, controller {}, {:.1f} s simulated at {:.1f}x real time)\n", sc.name, sc.seed,
              s["controller"].get<std::string>(), sc.duration, r.real_time_factor);
@@ -98,7 +102,13 @@ void run_sim(const SimArgs& args) {
     fmt::print("  task: {}   avoid-resume cycles: {}\n", task, metrics.value("avoidance_episodes", 0));
   }
   if (args.record) fmt::print("  sensor recording: {}\n", args.record->string());
-  if (mcap) fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
+  if (mcap) {
+    // The log's cost against the rest of the run (simulation, controller, counterfactual, report).
+    const double rest = cpu_total - mcap->cpu_seconds();
+    fmt::print("  MCAP log (Foxglove): {} ({:.0f} MB, {:.2f} s CPU = {:.0f} % of the run's {:.2f} s without it)\n",
+               (args.out / "run.mcap").string(), static_cast<double>(mcap->bytes()) / 1e6, mcap->cpu_seconds(),
+               100.0 * mcap->cpu_seconds() / std::max(rest, 1e-9), rest);
+  }
   fmt::print("  summary: {}\n", r.summary_path.string());
   fmt::print("report: {}\n", std::filesystem::absolute(r.report_path).string());
 }

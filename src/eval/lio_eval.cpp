@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <stdexcept>
 
+#include "core/cpu_time.hpp"
 #include "eval/lio_report.hpp"
 #include "eval/progress.hpp"
 #include "eval/sim_run.hpp"
@@ -21,13 +21,6 @@ namespace stepaside::eval {
 namespace {
 
 constexpr double kRpeDistance = 10.0;  // m
-
-// CPU time of this thread, ms: on a shared machine wall time also counts the other processes.
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -190,11 +183,11 @@ LioEvalResult run_lio_eval(const sim::Scenario& sc, const LioEvalOptions& option
     // Only the last second of truth is needed to interpolate at this period's times.
     if (truth.size() > 400) truth.erase(truth.begin(), truth.end() - 200);
     truth.insert(truth.end(), data.truth_poses.begin(), data.truth_poses.end());
-    const double cpu0 = thread_cpu_ms();
+    const double cpu0 = 1e3 * thread_cpu_seconds();
     for (const auto& s : data.imu) odometry->push_imu(s);
     std::vector<lio::OdometryFrame> outs;
     for (const auto& f : data.lidar_frames) outs.push_back(odometry->push_frame(f));
-    const double ms = thread_cpu_ms() - cpu0;
+    const double ms = 1e3 * thread_cpu_seconds() - cpu0;
     if (!outs.empty()) frame_ms.push_back(ms / static_cast<double>(outs.size()));
 
     for (std::size_t k = 0; k < outs.size(); ++k) {

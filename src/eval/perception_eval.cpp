@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <deque>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 
+#include "core/cpu_time.hpp"
 #include "eval/perception_report.hpp"
 #include "eval/sim_run.hpp"
 #include "lio/make_odometry.hpp"
@@ -21,12 +21,6 @@ namespace stepaside::eval {
 std::vector<std::string> pose_source_names() { return {"truth", "pointwise", "frame"}; }
 
 namespace {
-
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -285,9 +279,9 @@ PerceptionEvalResult run_perception_eval(const sim::Scenario& scenario, const st
         labels.reserve(frame.points.size());
         for (const LidarPoint& p : frame.points) labels.push_back(p.label);
       }
-      const double start = thread_cpu_ms();
+      const double start = 1e3 * thread_cpu_seconds();
       const perception::PerceptionFrame out = step.process(frame.stamp, cloud);
-      const double ms = thread_cpu_ms() - start;
+      const double ms = 1e3 * thread_cpu_seconds() - start;
       if (!out.accepted) continue;
       // The truth is given at the period's end; carry people back to the frame's middle.
       const double mid = frame.stamp + (frame.points.empty() ? 0.0 : 0.5 * frame.points.back().dt);
@@ -331,9 +325,9 @@ PerceptionEvalResult run_kitti_perception_eval(const std::vector<perception::Pos
     const Eigen::Vector3f origin = s.T_world_sensor.t.cast<float>();
     for (const Eigen::Vector3f& p : s.points) cloud.points.push_back(R * p + origin);
     cloud.origins.assign(cloud.points.size(), origin);
-    const double start = thread_cpu_ms();
+    const double start = 1e3 * thread_cpu_seconds();
     const perception::PerceptionFrame out = step.process(kPeriod * static_cast<double>(k), cloud);
-    ms.push_back(thread_cpu_ms() - start);
+    ms.push_back(1e3 * thread_cpu_seconds() - start);
     dynamic.push_back(static_cast<double>(std::count(out.detection.dynamic.begin(), out.detection.dynamic.end(), 1)));
     for (const perception::Track& t : out.tracks) ++confirmed[t.id];
   }

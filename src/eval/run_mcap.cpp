@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/cpu_time.hpp"
 #include "formats/foxglove_messages.hpp"
 #include "formats/foxglove_schemas.hpp"
 #include "formats/ros2_msg_schemas.hpp"
@@ -116,6 +117,7 @@ void RunMcapWriter::write_static(const sim::Simulator& sim, double t) {
 }
 
 void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data) {
+  const CpuTimer timer(cpu_seconds_);
   if (!started_) {
     double t0 = data.time;
     for (const auto& f : data.lidar_frames) t0 = std::min(t0, f.stamp);
@@ -199,6 +201,9 @@ void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data) 
   write(ch_.people, t, fg::to_json(people));
 }
 
-void RunMcapWriter::close() { writer_.close(); }
+void RunMcapWriter::close() {
+  const CpuTimer timer(cpu_seconds_);
+  writer_.close();
+}
 
 }  // namespace stepaside::eval

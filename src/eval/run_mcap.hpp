@@ -73,6 +73,9 @@ class RunMcapWriter {
 
   std::uint64_t messages() const { return writer_.statistics().message_count; }
   std::uint64_t dropped() const { return dropped_; }
+  std::uint64_t bytes() const { return writer_.bytes_written(); }
+  /// CPU time spent in add() and close() so far, s (encoding, compression, checksums, writes).
+  double cpu_seconds() const { return cpu_seconds_; }
 
  private:
   struct Channels {
@@ -86,6 +89,7 @@ class RunMcapWriter {
   Channels ch_{};
   bool started_ = false;
   std::uint64_t dropped_ = 0;
+  double cpu_seconds_ = 0.0;
 };
 
 }  // namespace stepaside::eval

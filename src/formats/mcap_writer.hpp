@@ -70,6 +70,8 @@ class McapWriter {
   void close();
 
   const McapStatistics& statistics() const { return stats_; }
+  /// Bytes written to the file so far (the open chunk is not yet among them).
+  std::uint64_t bytes_written() const { return offset_; }
 
  private:
   void write_out(std::string_view bytes);  ///< to the file, through the data section CRC
