@@ -31,11 +31,18 @@ Block& BlockGrid::get_or_allocate(const BlockIndex& b) {
   std::unique_ptr<Block>& s = slots_[slot(b)];
   if (s && s->index == b) return *s;
   if (!s) {
-    s = std::make_unique<Block>();
+    if (spare_.empty()) {
+      s = std::make_unique<Block>();
+    } else {
+      s = std::move(spare_.back());
+      spare_.pop_back();
+    }
     ++count_;
   }
+  // Every field back to a fresh Block's; assign() keeps a reused array's memory.
   s->index = b;
   s->touched_frame = kNeverFrame;
+  s->has_ever_free_candidates = false;
   s->voxels.assign(std::size_t{1} << (3 * shift_), Voxel{});
   return *s;
 }
@@ -46,7 +53,7 @@ void BlockGrid::drop_beyond(const Eigen::Vector3f& centre, float radius, float b
     if (!s) continue;
     const Eigen::Vector3f c = (s->index.cast<float>() + Eigen::Vector3f::Constant(0.5f)) * block_size;
     if ((c - centre).squaredNorm() > r2) {
-      s.reset();
+      spare_.push_back(std::move(s));
       --count_;
     }
   }

@@ -4,7 +4,10 @@
 // finding a block is index arithmetic and one comparison (no hashing on the ray-casting hot
 // path), and two blocks can only share a slot if they are a whole grid apart. The grid is sized
 // so that every block within the keep radius of the robot has a slot of its own; blocks beyond
-// that radius are dropped, which bounds memory around the robot.
+// that radius are dropped, which bounds memory around the robot. Dropped blocks are kept on a
+// free list and handed out again, reset, as new blocks: a moving robot drops and allocates a
+// strip of blocks every frame, and reusing their voxel arrays spares the allocator and the page
+// faults of first touching fresh memory.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -18,6 +21,9 @@ namespace stepaside::perception {
 struct Block {
   BlockIndex index = BlockIndex::Zero();
   std::int32_t touched_frame = kNeverFrame;  ///< last frame in which a voxel of it changed
+  /// Kept by EverFreeMap::update: whether a voxel of this block is observed, not ever-free and
+  /// unoccupied for the burn-in period, i.e. may become ever-free in the current frame.
+  bool has_ever_free_candidates = false;
   std::vector<Voxel> voxels;                 ///< voxels_per_side^3, x-major
 };
 
@@ -30,6 +36,8 @@ class BlockGrid {
   int voxels_per_side() const { return 1 << shift_; }
   int slots_per_axis() const { return slots_per_axis_; }
   std::size_t block_count() const { return count_; }
+  /// Dropped blocks waiting on the free list to be reused.
+  std::size_t spare_count() const { return spare_.size(); }
 
   BlockIndex block_of(const VoxelIndex& v) const {
     return {v.x() >> shift_, v.y() >> shift_, v.z() >> shift_};
@@ -54,11 +62,12 @@ class BlockGrid {
     Block* block = find(block_of(v));
     return block != nullptr ? &block->voxels[local_index(v)] : nullptr;
   }
-  /// The block, allocated (all voxels unobserved) if absent; a block a whole grid away that
-  /// held the slot is dropped.
+  /// The block, allocated (all voxels unobserved, as a Block{} with Voxel{}s) if absent, from
+  /// the free list when it holds one; a block a whole grid away that held the slot is dropped.
   Block& get_or_allocate(const BlockIndex& b);
 
-  /// Drops every block whose centre is farther than `radius` from `centre` (both in metres).
+  /// Drops every block whose centre is farther than `radius` from `centre` (both in metres)
+  /// onto the free list, so memory stays that of the most blocks ever held at once.
   void drop_beyond(const Eigen::Vector3f& centre, float radius, float block_size);
 
   template <class F>
@@ -80,6 +89,7 @@ class BlockGrid {
   int shift_ = 3;            ///< log2(voxels_per_side)
   int slots_per_axis_ = 34;  ///< the toroidal grid is this many blocks wide on every axis
   std::vector<std::unique_ptr<Block>> slots_;
+  std::vector<std::unique_ptr<Block>> spare_;  ///< the free list of dropped blocks
   std::size_t count_ = 0;
 };
 

@@ -60,7 +60,11 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
   Block* block = nullptr;
   VoxelIndex last_voxel = VoxelIndex::Zero();
   std::int32_t last_index = -1;
+  // The lookups of hit_index_ are cache misses: the one of the point this many points ahead
+  // is started early, so that they overlap.
+  constexpr std::size_t kAhead = 8;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (i + kAhead < cloud.size()) hit_index_.prefetch(pack_key(map_.index_of(cloud.points[i + kAhead])));
     const float range = (cloud.points[i] - cloud.origins[i]).norm();
     if (!(range >= min_range && range <= max_range)) continue;
     const VoxelIndex vi = map_.index_of(cloud.points[i]);
@@ -97,9 +101,15 @@ void EverFreeMap::update(const std::vector<Block*>& blocks, std::int32_t frame) 
   for (Block* b : blocks) make_ever_free(*b, frame);
 }
 
+// Also finds whether the block has a voxel that make_ever_free could flag this frame, so that
+// blocks without one (all new space during its burn-in, all ever-free, all occupied) skip that
+// second pass. Only this pass changes last_occupied and weight, and only unfreeing clears flags
+// in between (unfree_with_neighbors marks the blocks it changes), so the answer holds.
 void EverFreeMap::count_occupancy(Block& block, std::int32_t frame) {
   const float threshold = static_cast<float>(config_.occupancy_threshold);
+  const std::int32_t free_since = frame - config_.burn_in_period;
   const int n = static_cast<int>(block.voxels.size());
+  bool candidates = false;
   for (int i = 0; i < n; ++i) {
     Voxel& v = block.voxels[i];
     if (v.weight <= 0.f) continue;
@@ -107,7 +117,10 @@ void EverFreeMap::count_occupancy(Block& block, std::int32_t frame) {
     // known to be free (Dynablox starts every voxel as if free since frame 0, which would let
     // newly seen space skip the burn-in).
     if (v.last_occupied == kNeverFrame) v.last_occupied = frame;
-    if (!(v.tsdf < threshold || v.last_hit == frame)) continue;
+    if (!(v.tsdf < threshold || v.last_hit == frame)) {
+      candidates = candidates || (!v.ever_free && v.last_occupied <= free_since);
+      continue;
+    }
     v.occ_counter = v.last_occupied >= frame - config_.temporal_buffer
                         ? static_cast<std::uint16_t>(std::min<int>(v.occ_counter + 1, config_.counter_to_reset))
                         : std::uint16_t{1};
@@ -115,15 +128,23 @@ void EverFreeMap::count_occupancy(Block& block, std::int32_t frame) {
     if (v.ever_free && v.occ_counter >= config_.counter_to_reset)
       to_unfree_.push_back(map_.blocks().voxel_of(block.index, i));
   }
+  block.has_ever_free_candidates = candidates;
 }
 
 void EverFreeMap::unfree_with_neighbors(const VoxelIndex& v) {
-  if (Voxel* voxel = map_.voxel(v)) voxel->ever_free = false;
-  for (const VoxelIndex& d : neighbors_)
-    if (Voxel* n = map_.voxel(v + d)) n->ever_free = false;
+  const BlockGrid& grid = map_.blocks();
+  auto unfree = [&grid](const VoxelIndex& u) {
+    if (Block* b = grid.find(grid.block_of(u))) {
+      b->voxels[grid.local_index(u)].ever_free = false;
+      b->has_ever_free_candidates = true;  // it may become ever-free again
+    }
+  };
+  unfree(v);
+  for (const VoxelIndex& d : neighbors_) unfree(v + d);
 }
 
 void EverFreeMap::make_ever_free(Block& block, std::int32_t frame) {
+  if (!block.has_ever_free_candidates) return;
   const BlockNeighborhood around(map_.blocks(), block);
   const int side = around.side;
   const std::int32_t free_since = frame - config_.burn_in_period;

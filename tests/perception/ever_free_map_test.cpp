@@ -166,6 +166,39 @@ TEST(EverFreeMap, TsdfOccupancyCountsLikeHits) {
   EXPECT_FALSE(h.ever_free(kCenter));
 }
 
+// update() skips the ever-free pass over blocks in which no voxel can gain the flag; the
+// block's has_ever_free_candidates must say so exactly: during the burn-in none can, at its end
+// they can, once all are ever-free none can, and after un-freeing the freed ones can again.
+TEST(EverFreeMap, KnowsWhichBlocksMayGainEverFreeVoxels) {
+  EverFreeConfig cfg;
+  cfg.counter_to_reset = 4;
+  History h(cfg);
+  h.observe_free(-8, 15);  // all 27 blocks, so block (0, 0, 0) has every neighbour observed
+  const Block& b = *h.map().blocks().find({0, 0, 0});
+  for (int f = 0; f < 5; ++f) {
+    h.update(f);
+    EXPECT_FALSE(b.has_ever_free_candidates) << "burn-in, frame " << f;
+  }
+  h.update(5);
+  EXPECT_TRUE(b.has_ever_free_candidates);
+  EXPECT_TRUE(h.ever_free({0, 0, 0}));
+  EXPECT_TRUE(h.ever_free({7, 7, 7}));
+  h.update(6);
+  EXPECT_FALSE(b.has_ever_free_candidates) << "all ever-free";
+  for (int f = 7; f < 11; ++f) {
+    h.hit(kCenter, f);
+    h.update(f);
+  }
+  EXPECT_FALSE(h.ever_free(kCenter + VoxelIndex(1, 0, 0)));  // un-freed with kCenter in frame 10
+  h.update(11);
+  EXPECT_TRUE(b.has_ever_free_candidates) << "the un-freed voxels are free and may regain the flag";
+  for (int f = 12; f < 16; ++f) h.update(f);
+  EXPECT_TRUE(h.ever_free(kCenter));  // free since frame 10 plus the burn-in
+  EXPECT_TRUE(h.ever_free(kCenter + VoxelIndex(1, 0, 0)));
+  h.update(16);
+  EXPECT_FALSE(b.has_ever_free_candidates);
+}
+
 PosedCloud points_at(const std::vector<Eigen::Vector3f>& points) {
   PosedCloud c;
   c.points = points;
