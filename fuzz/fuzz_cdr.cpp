@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::string_view bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
-    switch (data[0] % 5) {
+    switch (data[0] % 6) {
       case 0: {
         round_trip(bytes, ros2::decode_point_cloud2);
         const ros2::PointCloud2 cloud = ros2::decode_point_cloud2(bytes);
@@ -37,6 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 1: round_trip(bytes, ros2::decode_imu); break;
       case 2: round_trip(bytes, ros2::decode_twist); break;
       case 3: round_trip(bytes, ros2::decode_odometry); break;
+      case 4: round_trip(bytes, ros2::decode_string); break;
       default: round_trip(bytes, ros2::decode_tf_message); break;
     }
   } catch (const stepaside::formats::FormatError&) {

@@ -42,7 +42,7 @@ set_tests_properties(report_opens_in_chromium PROPERTIES LABELS integration TIME
 add_test(NAME run_mcap_validates_with_npm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/check_run_mcap.sh $<TARGET_FILE:stepaside>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/node)
-set_tests_properties(run_mcap_validates_with_npm PROPERTIES LABELS integration TIMEOUT 300)
+set_tests_properties(run_mcap_validates_with_npm PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # Two processes over DDS on loopback (tests/ros2): `stepaside sim --dds` and `stepaside node`
 # close the loop on a corridor; the robot must reach its goal without collision.

@@ -80,7 +80,9 @@ void run_sim(const SimArgs& args) {
   std::optional<eval::RunMcapWriter> mcap;
   if (!args.no_mcap) {
     mcap.emplace(args.out / "run.mcap");
-    options.on_period = [&mcap](const sim::Simulator& s, const sim::SensorData& d) { mcap->add(s, d); };
+    options.on_period = [&mcap](const sim::Simulator& s, const sim::SensorData& d, const pipeline::Pipeline* p) {
+      mcap->add(s, d, p);
+    };
   }
   const double cpu_start = thread_cpu_seconds();
   const eval::RunResult r = eval::run_scenario(sc, options);
@@ -103,11 +105,13 @@ void run_sim(const SimArgs& args) {
   }
   if (args.record) fmt::print("  sensor recording: {}\n", args.record->string());
   if (mcap) {
-    // The log's cost against the rest of the run (simulation, controller, counterfactual, report).
+    // What the log costs the run (simulation, controller, counterfactual, report: this thread),
+    // and what its chunk thread spends beside it.
     const double rest = cpu_total - mcap->cpu_seconds();
-    fmt::print("  MCAP log (Foxglove): {} ({:.0f} MB, {:.2f} s CPU = {:.0f} % of the run's {:.2f} s without it)\n",
+    fmt::print("  MCAP log (Foxglove): {} ({:.0f} MB; {:.2f} s CPU in the loop = {:.1f} % of the run's {:.2f} s, "
+               "{:.2f} s on its chunk thread)\n",
                (args.out / "run.mcap").string(), static_cast<double>(mcap->bytes()) / 1e6, mcap->cpu_seconds(),
-               100.0 * mcap->cpu_seconds() / std::max(rest, 1e-9), rest);
+               100.0 * mcap->cpu_seconds() / std::max(rest, 1e-9), rest, mcap->background_cpu_seconds());
   }
   fmt::print("  summary: {}\n", r.summary_path.string());
   fmt::print("report: {}\n", std::filesystem::absolute(r.report_path).string());

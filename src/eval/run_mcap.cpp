@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "core/cpu_time.hpp"
 #include "formats/foxglove_messages.hpp"
@@ -46,8 +47,8 @@ fg::Color person_color(std::int32_t id) {
 }
 
 // x, y, z FLOAT32 and red, green, blue, alpha UINT8: 16 bytes a point. People's points are all
-// kept; the static world, which PointCloud2 carries in full anyway, is thinned to every
-// `static_stride`-th point (it is most of the bytes a run writes).
+// kept; the static world, which PointCloud2 carries in full anyway, only every
+// `static_stride`-th point (none for 0: it is most of the points).
 fg::PointCloud coloured_points(const PointFrame& frame, const std::string& frame_id, int static_stride) {
   fg::PointCloud pc;
   pc.stamp = frame.stamp;
@@ -57,12 +58,12 @@ fg::PointCloud coloured_points(const PointFrame& frame, const std::string& frame
                {"z", 8, fg::PackedElementField::kFloat32},   {"red", 12, fg::PackedElementField::kUint8},
                {"green", 13, fg::PackedElementField::kUint8}, {"blue", 14, fg::PackedElementField::kUint8},
                {"alpha", 15, fg::PackedElementField::kUint8}};
-  const std::size_t step = static_cast<std::size_t>(std::max(1, static_stride));
+  const std::size_t step = static_cast<std::size_t>(std::max(0, static_stride));
   pc.data.resize(frame.points.size() * 16);
   char* p = pc.data.data();
   std::size_t static_seen = 0;
   for (const LidarPoint& q : frame.points) {
-    if (q.label == kLabelStatic && static_seen++ % step != 0) continue;
+    if (q.label == kLabelStatic && (step == 0 || static_seen++ % step != 0)) continue;
     std::memcpy(p, &q.x, 4);
     std::memcpy(p + 4, &q.y, 4);
     std::memcpy(p + 8, &q.z, 4);
@@ -78,6 +79,7 @@ fg::PointCloud coloured_points(const PointFrame& frame, const std::string& frame
 
 RunMcapWriter::RunMcapWriter(const std::filesystem::path& path, RunMcapConfig config)
     : config_(std::move(config)), writer_(with_parent(path), config_.mcap) {
+  if (config_.static_point_stride < 0) throw std::invalid_argument("run.mcap: static_point_stride must be >= 0");
   auto ros = [&](const ros2::Ros2Schema& s, const std::string& topic) {
     return writer_.add_channel(writer_.add_schema(s.name, "ros2msg", s.text), topic, "cdr");
   };
@@ -116,7 +118,7 @@ void RunMcapWriter::write_static(const sim::Simulator& sim, double t) {
   write(ch_.map, t, fg::to_json(g));
 }
 
-void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data) {
+void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data, const pipeline::Pipeline* pipeline) {
   const CpuTimer timer(cpu_seconds_);
   if (!started_) {
     double t0 = data.time;
@@ -135,7 +137,9 @@ void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data) 
       ++dropped_;
       continue;
     }
-    write(ch_.lidar, f.stamp, ros2::encode(ros2::to_point_cloud2(f, config_.lidar_frame)));
+    const ros2::PointCloud2Cdr cloud(f, config_.lidar_frame);
+    const auto ns = static_cast<std::uint64_t>(std::llround(f.stamp * 1e9));
+    writer_.write(ch_.lidar, ns, ns, cloud.size(), [&](char* out) { cloud.write_to(out); });
     write(ch_.points, f.stamp, fg::to_json(coloured_points(f, config_.lidar_frame, config_.static_point_stride)));
   }
   for (const auto& s : data.imu) {
@@ -199,6 +203,9 @@ void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data) 
     people.entities.push_back(std::move(e));
   }
   write(ch_.people, t, fg::to_json(people));
+  if (!pipeline) return;
+  if (!pipeline_topics_) pipeline_topics_.emplace(writer_, config_.world_frame, config_.pipeline);
+  pipeline_topics_->write(*pipeline, t);
 }
 
 void RunMcapWriter::close() {

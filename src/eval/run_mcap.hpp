@@ -14,6 +14,7 @@
 //   /lidar/points          json foxglove.PointCloud              the LiDAR frame coloured by label
 //                                                                (static points thinned, see config)
 //   /map                   json foxglove.Grid                    the static footprint, once
+//   /stepaside/...         the controller's cycles when a Pipeline drives (pipeline/mcap_topics.hpp)
 //
 // Log times are the simulator's (ns from its epoch). Messages whose time is not finite and
 // >= 0 are dropped and counted.
@@ -23,6 +24,7 @@
 #include <optional>
 #include <string>
 
+#include "pipeline/mcap_topics.hpp"
 #include "formats/mcap_writer.hpp"
 #include "sim/controller.hpp"
 #include "sim/simulator.hpp"
@@ -36,14 +38,19 @@ struct RunMcapConfig {
   std::string base_frame = "base_link";
   std::string lidar_frame = "livox_frame";
   std::string imu_frame = "livox_imu";
-  int static_point_stride = 4;
-  /// A run writes ~7 MB per simulated second (two copies of every LiDAR point), so the fast end:
-  /// zstd level -3 (about 0.75 of the raw size here, against 0.66 at level 1 for twice the CPU)
-  /// and no data section CRC (every chunk still has its own).
+  /// The coloured cloud carries the points not on the static world (people, unknown); the
+  /// static world is in the PointCloud2, which Foxglove draws as well. 0 keeps it out.
+  int static_point_stride = 0;
+  pipeline::McapTopicsConfig pipeline;
+  /// A run writes ~6 MB of LiDAR per simulated second, so the fast end: zstd level -5 (about
+  /// 0.79 of the raw size here, against 0.70 at level 1 for 2.6 times the CPU), no data
+  /// section CRC (every chunk still has its own), and chunks compressed and written on a
+  /// thread of their own, so the simulation waits only for the messages' encoding.
   formats::McapWriterConfig mcap = [] {
     formats::McapWriterConfig c;
-    c.zstd_level = -3;
+    c.zstd_level = -5;
     c.data_section_crc = false;
+    c.background = true;
     return c;
   }();
 
@@ -56,8 +63,9 @@ struct RunMcapConfig {
     v("lidar_frame", lidar_frame, "LiDAR frame (the Livox driver's frame_id)");
     v("imu_frame", imu_frame, "IMU frame");
     v("static_point_stride", static_point_stride,
-      "coloured foxglove.PointCloud: every point not on the static world, and every n-th static one (1 = all)");
+      "coloured foxglove.PointCloud: every point not on the static world, and also every n-th static one (0 = none, 1 = all)");
     v("mcap", mcap, "MCAP writer settings");
+    v("pipeline", pipeline, "the controller's topics (/stepaside/...)");
   }
 };
 
@@ -67,15 +75,21 @@ class RunMcapWriter {
   explicit RunMcapWriter(const std::filesystem::path& path, RunMcapConfig config = {});
 
   /// One control period of `sim`; the first call also writes the map and the static transforms.
-  void add(const sim::Simulator& sim, const sim::SensorData& data);
+  /// With `pipeline` (the controller's, after its cycle on `data`), also what it saw and decided
+  /// (pipeline::McapTopics).
+  void add(const sim::Simulator& sim, const sim::SensorData& data, const pipeline::Pipeline* pipeline = nullptr);
   /// Writes the index and summary (see formats::McapWriter::close).
   void close();
 
   std::uint64_t messages() const { return writer_.statistics().message_count; }
   std::uint64_t dropped() const { return dropped_; }
   std::uint64_t bytes() const { return writer_.bytes_written(); }
-  /// CPU time spent in add() and close() so far, s (encoding, compression, checksums, writes).
+  /// CPU time the caller spent in add() and close(), s: encoding the messages (and, without
+  /// `mcap.background`, compressing and writing them).
   double cpu_seconds() const { return cpu_seconds_; }
+  /// With `mcap.background`: CPU time of the chunk thread (compression, checksums, writes), s.
+  /// Valid after close().
+  double background_cpu_seconds() const { return config_.mcap.background ? writer_.chunk_cpu_seconds() : 0.0; }
 
  private:
   struct Channels {
@@ -86,6 +100,7 @@ class RunMcapWriter {
 
   RunMcapConfig config_;
   formats::McapWriter writer_;
+  std::optional<pipeline::McapTopics> pipeline_topics_;  ///< from the first cycle with a pipeline
   Channels ch_{};
   bool started_ = false;
   std::uint64_t dropped_ = 0;

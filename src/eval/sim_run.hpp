@@ -13,6 +13,7 @@
 
 #include "eval/run_metrics.hpp"
 #include "pipeline/diagnostics.hpp"
+#include "pipeline/pipeline.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "sim/controller.hpp"
 #include "sim/scenario.hpp"
@@ -51,8 +52,9 @@ struct RunOptions {
   pipeline::PipelineConfig pipeline;
   bool report = true;                              ///< write report.html (summary.json always)
   bool progress = true;                            ///< progress bar on stderr
-  /// Called after every control period of the closed-loop run (e.g. to log it as MCAP).
-  std::function<void(const sim::Simulator&, const sim::SensorData&)> on_period;
+  /// Called after every control period of the closed-loop run (e.g. to log it as MCAP), with
+  /// the controller's Pipeline after its cycle on that period's data (null for the others).
+  std::function<void(const sim::Simulator&, const sim::SensorData&, const pipeline::Pipeline*)> on_period;
 };
 
 struct RunResult {

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
+#include "core/cpu_time.hpp"
 #include "formats/mcap_bytes.hpp"
 #include "formats/mcap_compression.hpp"
 
@@ -103,15 +106,53 @@ McapWriter::McapWriter(const std::filesystem::path& path, McapWriterConfig confi
     w.string(library);
   });
   write_out(head);
+  if (config_.background) thread_ = std::thread([this] { chunk_thread(); });
 }
 
 McapWriter::~McapWriter() {
-  if (closed_) return;
-  try {
-    close();
-  } catch (const std::exception&) {
-    // A destructor must not throw; callers that care call close() themselves.
+  if (!closed_) {
+    try {
+      close();
+    } catch (const std::exception&) {
+      // A destructor must not throw; callers that care call close() themselves.
+    }
   }
+  if (thread_.joinable()) {  // close() failed before stopping it
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+}
+
+void McapWriter::chunk_thread() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    changed_.wait(lock, [&] { return job_pending_ || stopping_; });
+    if (!job_pending_) return;  // stopping, nothing left
+    lock.unlock();
+    try {
+      write_chunk(job_);
+    } catch (...) {
+      lock.lock();
+      thread_error_ = std::current_exception();
+      job_pending_ = false;
+      changed_.notify_all();
+      continue;
+    }
+    lock.lock();
+    job_pending_ = false;
+    changed_.notify_all();
+  }
+}
+
+void McapWriter::wait_for_chunk_thread() {
+  if (!thread_.joinable()) return;
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return !job_pending_; });
+  if (thread_error_) std::rethrow_exception(std::exchange(thread_error_, nullptr));
 }
 
 void McapWriter::write_out(std::string_view bytes) {
@@ -122,6 +163,7 @@ void McapWriter::write_out(std::string_view bytes) {
 
 std::uint16_t McapWriter::add_schema(std::string_view name, std::string_view encoding, std::string_view data) {
   if (closed_) throw std::logic_error("mcap: add_schema after close");
+  wait_for_chunk_thread();  // it may be writing to the file
   if (schemas_.size() >= std::numeric_limits<std::uint16_t>::max() - 1)
     throw std::invalid_argument("mcap: too many schemas");
   McapSchema s{static_cast<std::uint16_t>(schemas_.size() + 1), std::string(name), std::string(encoding),
@@ -138,6 +180,7 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, std::string_view 
                                       std::string_view message_encoding,
                                       const std::map<std::string, std::string>& metadata) {
   if (closed_) throw std::logic_error("mcap: add_channel after close");
+  wait_for_chunk_thread();
   if (schema_id > schemas_.size())
     throw std::invalid_argument(fmt::format("mcap: channel '{}' names unknown schema {}", topic, schema_id));
   if (channels_.size() >= std::numeric_limits<std::uint16_t>::max())
@@ -157,65 +200,97 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, std::string_view 
 
 void McapWriter::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time,
                        std::string_view data) {
+  char* out = begin_message(channel_id, log_time, publish_time, data.size());
+  if (!data.empty()) std::memcpy(out, data.data(), data.size());
+  end_message();
+}
+
+char* McapWriter::begin_message(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time,
+                                std::size_t size) {
   if (closed_) throw std::logic_error("mcap: write after close");
   if (channel_id == 0 || channel_id > channels_.size())
     throw std::invalid_argument(fmt::format("mcap: write to unknown channel {}", channel_id));
-  if (chunk_.empty()) chunk_start_time_ = chunk_end_time_ = log_time;
-  chunk_start_time_ = std::min(chunk_start_time_, log_time);
-  chunk_end_time_ = std::max(chunk_end_time_, log_time);
-  chunk_message_index_[channel_id].emplace_back(log_time, chunk_.size());
+  std::string& records = chunk_.records;
+  if (records.empty()) chunk_.start_time = chunk_.end_time = log_time;
+  chunk_.start_time = std::min(chunk_.start_time, log_time);
+  chunk_.end_time = std::max(chunk_.end_time, log_time);
+  chunk_.message_index[channel_id].emplace_back(log_time, records.size());
   const std::uint32_t sequence = next_sequence_[channel_id]++;
-  ByteWriter w(chunk_);
+  ByteWriter w(records);
   w.u8(static_cast<std::uint8_t>(McapOpcode::kMessage));
-  w.u64(2 + 4 + 8 + 8 + data.size());
+  w.u64(2 + 4 + 8 + 8 + size);
   w.u16(channel_id);
   w.u32(sequence);
   w.u64(log_time);
   w.u64(publish_time);
-  w.bytes(data);
 
   if (stats_.message_count == 0) stats_.message_start_time = stats_.message_end_time = log_time;
   stats_.message_start_time = std::min(stats_.message_start_time, log_time);
   stats_.message_end_time = std::max(stats_.message_end_time, log_time);
   ++stats_.message_count;
   ++stats_.channel_message_counts[channel_id];
-  if (chunk_.size() >= static_cast<std::size_t>(config_.chunk_size)) flush_chunk();
+  const std::size_t at = records.size();
+  // Grown geometrically by hand: resize() alone may reallocate to the exact size every time.
+  if (records.capacity() < at + size) records.reserve(std::max(2 * records.capacity(), at + size));
+  records.resize(at + size);
+  return records.data() + at;
+}
+
+void McapWriter::end_message() {
+  if (chunk_.records.size() >= static_cast<std::size_t>(config_.chunk_size)) flush_chunk();
 }
 
 void McapWriter::flush_chunk() {
-  if (chunk_.empty()) return;
-  const std::string_view records =
-      config_.compression == "zstd" ? zstd_compress(chunk_, config_.zstd_level, compressed_) : std::string_view(chunk_);
+  if (chunk_.records.empty()) return;
+  ++stats_.chunk_count;
+  if (!thread_.joinable()) {
+    write_chunk(chunk_);
+    return;
+  }
+  wait_for_chunk_thread();
+  {
+    const std::lock_guard lock(mutex_);
+    std::swap(job_, chunk_);  // the thread left job_ cleared, its buffer's capacity kept
+    job_pending_ = true;
+  }
+  changed_.notify_all();
+}
+
+void McapWriter::write_chunk(ChunkJob& job) {
+  const CpuTimer timer(chunk_cpu_seconds_);
+  const std::string_view records = config_.compression == "zstd"
+                                       ? zstd_compress(job.records, config_.zstd_level, compressed_)
+                                       : std::string_view(job.records);
 
   McapChunkIndex index;
-  index.message_start_time = chunk_start_time_;
-  index.message_end_time = chunk_end_time_;
+  index.message_start_time = job.start_time;
+  index.message_end_time = job.end_time;
   index.chunk_start_offset = offset_;
   index.compression = config_.compression;
   index.compressed_size = records.size();
-  index.uncompressed_size = chunk_.size();
+  index.uncompressed_size = job.records.size();
 
   // The Chunk record's fields, then its records straight from the (compressed) buffer.
-  scratch_.clear();
-  ByteWriter head(scratch_);
-  head.u8(static_cast<std::uint8_t>(McapOpcode::kChunk));
-  head.u64(8 + 8 + 8 + 4 + 4 + config_.compression.size() + 8 + records.size());
-  head.u64(chunk_start_time_);
-  head.u64(chunk_end_time_);
-  head.u64(chunk_.size());
-  head.u32(crc32(chunk_));
-  head.string(config_.compression);
-  head.u64(records.size());
-  index.chunk_length = scratch_.size() + records.size();
-  write_out(scratch_);
+  std::string head;
+  ByteWriter h(head);
+  h.u8(static_cast<std::uint8_t>(McapOpcode::kChunk));
+  h.u64(8 + 8 + 8 + 4 + 4 + config_.compression.size() + 8 + records.size());
+  h.u64(job.start_time);
+  h.u64(job.end_time);
+  h.u64(job.records.size());
+  h.u32(crc32(job.records));
+  h.string(config_.compression);
+  h.u64(records.size());
+  index.chunk_length = head.size() + records.size();
+  write_out(head);
   write_out(records);
 
   // One MessageIndex per channel with messages in this chunk, right after it (ascending ids).
-  scratch_.clear();
-  for (const auto& [channel, entries] : chunk_message_index_) {
-    index.message_index_offsets[channel] = offset_ + scratch_.size();
+  std::string indexes;
+  for (const auto& [channel, entries] : job.message_index) {
+    index.message_index_offsets[channel] = offset_ + indexes.size();
     // Init-captures: C++20 lets a lambda capture structured bindings, clang 14 does not yet.
-    append_record(scratch_, McapOpcode::kMessageIndex, [id = channel, &list = entries](ByteWriter& w) {
+    append_record(indexes, McapOpcode::kMessageIndex, [id = channel, &list = entries](ByteWriter& w) {
       w.u16(id);
       w.u32(static_cast<std::uint32_t>(list.size() * 16));
       for (const auto& [t, off] : list) {
@@ -224,19 +299,27 @@ void McapWriter::flush_chunk() {
       }
     });
   }
-  index.message_index_length = scratch_.size();
-  write_out(scratch_);
+  index.message_index_length = indexes.size();
+  write_out(indexes);
 
   chunk_indexes_.push_back(std::move(index));
-  ++stats_.chunk_count;
-  chunk_.clear();
-  chunk_message_index_.clear();
+  job.records.clear();
+  job.message_index.clear();
 }
 
 void McapWriter::close() {
   if (closed_) return;
   closed_ = true;
   flush_chunk();
+  if (thread_.joinable()) {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();  // it writes the job in flight first
+    if (thread_error_) std::rethrow_exception(std::exchange(thread_error_, nullptr));
+  }
 
   scratch_.clear();
   append_record(scratch_, McapOpcode::kDataEnd,

@@ -13,12 +13,17 @@
 // Schema and Channel records go into the data section as they are added (outside chunks), so a
 // streaming reader has them before the first message that uses them.
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "formats/mcap_crc32.hpp"
@@ -32,6 +37,9 @@ struct McapWriterConfig {
   int chunk_size = 4 << 20;
   bool data_section_crc = true;
   std::string profile;
+  /// Compress, checksum and write each full chunk on a thread of its own while the next one
+  /// fills: a logging loop then pays only for encoding its messages (at most two chunks in memory).
+  bool background = false;
 
   template <class V>
   void visit(V& v) {
@@ -41,6 +49,7 @@ struct McapWriterConfig {
     v("data_section_crc", data_section_crc,
       "also checksum the whole data section in DataEnd (one more pass over every byte; each chunk has its own CRC)");
     v("profile", profile, "MCAP profile in the Header ('' when JSON and CDR channels are mixed; 'ros2' needs all CDR)");
+    v("background", background, "compress and write full chunks on a second thread (the caller does not wait for them)");
   }
 };
 
@@ -51,6 +60,8 @@ class McapWriter {
   explicit McapWriter(const std::filesystem::path& path, McapWriterConfig config = {},
                       std::string_view library = "stepaside");
   /// Closes the file if close() was not called (errors are then swallowed: call close()).
+  /// With `background`, a write error on the chunk thread is thrown by the next call that
+  /// waits for it (write, add_schema, add_channel or close).
   ~McapWriter();
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
@@ -65,22 +76,47 @@ class McapWriter {
   /// statistics times are the min and max). Throws std::invalid_argument for an unknown channel
   /// and std::logic_error after close().
   void write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, std::string_view data);
+  /// The same for a message of `size` bytes that `fill(char* out)` writes in place, straight
+  /// into the open chunk (a LiDAR frame encoded there is not copied twice on the way).
+  template <class Fill>
+  void write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, std::size_t size,
+             Fill&& fill) {
+    fill(begin_message(channel_id, log_time, publish_time, size));
+    end_message();
+  }
   /// Flushes the open chunk, writes DataEnd, the summary, the SummaryOffsets and the Footer.
   /// Throws std::runtime_error if the file could not be written.
   void close();
 
   const McapStatistics& statistics() const { return stats_; }
-  /// Bytes written to the file so far (the open chunk is not yet among them).
+  /// CPU time spent compressing, checksumming and writing chunks, s (with `background`, on the
+  /// chunk thread: read it after close()).
+  double chunk_cpu_seconds() const { return chunk_cpu_seconds_; }
+  /// Bytes written to the file so far (the open chunk, and with `background` the one in flight,
+  /// are not yet among them).
   std::uint64_t bytes_written() const { return offset_; }
 
  private:
+  /// A full chunk on its way to the file: its records uncompressed, and per channel (log_time,
+  /// offset) of each message.
+  struct ChunkJob {
+    std::string records;
+    std::uint64_t start_time = 0, end_time = 0;
+    std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> message_index;
+  };
+  void write_chunk(ChunkJob& job);  ///< compresses and writes it with its MessageIndex records
+  void chunk_thread();
+  void wait_for_chunk_thread();     ///< until the job in flight is written; rethrows its error
   void write_out(std::string_view bytes);  ///< to the file, through the data section CRC
+  /// Appends a Message record's header to the chunk and returns where its `size` bytes go.
+  char* begin_message(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, std::size_t size);
+  void end_message();  ///< closes the chunk once it is full
   void flush_chunk();
 
   McapWriterConfig config_;
   std::ofstream file_;
   std::filesystem::path path_;
-  std::uint64_t offset_ = 0;  ///< bytes written so far
+  std::atomic<std::uint64_t> offset_ = 0;  ///< bytes written so far (atomic: see bytes_written)
   Crc32 data_crc_;
   bool closed_ = false;
 
@@ -90,12 +126,20 @@ class McapWriter {
   McapStatistics stats_;
   std::vector<McapChunkIndex> chunk_indexes_;
 
-  // The open chunk: its records uncompressed, and per channel (log_time, offset) of each message.
-  std::string chunk_;
-  std::uint64_t chunk_start_time_ = 0, chunk_end_time_ = 0;
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_message_index_;
+  ChunkJob chunk_;  ///< the open chunk
+  double chunk_cpu_seconds_ = 0.0;
   std::string scratch_;
   std::string compressed_;  ///< reused across chunks
+
+  // With `background`: the chunk thread and the one job it may hold. Everything the job
+  // writes (file_, offset_, data_crc_, chunk_indexes_, compressed_) is the thread's while
+  // job_pending_; the caller's side touches it only after wait_for_chunk_thread().
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  ChunkJob job_;
+  bool job_pending_ = false, stopping_ = false;
+  std::exception_ptr thread_error_;
 };
 
 }  // namespace stepaside::formats

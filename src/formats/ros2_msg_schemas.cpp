@@ -17,6 +17,7 @@ struct Definition {
 const std::map<std::string_view, Definition>& definitions() {
   static const std::map<std::string_view, Definition> d{
       {"builtin_interfaces/Time", {"int32 sec\nuint32 nanosec\n", {}}},
+      {"std_msgs/String", {"string data\n", {}}},
       {"std_msgs/Header", {"builtin_interfaces/Time stamp\nstring frame_id\n", {"builtin_interfaces/Time"}}},
       {"geometry_msgs/Vector3", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
       {"geometry_msgs/Point", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
@@ -81,6 +82,7 @@ Ros2Schema schema(std::string_view type) {
 
 Ros2Schema point_cloud2_schema() { return schema("sensor_msgs/PointCloud2"); }
 Ros2Schema imu_schema() { return schema("sensor_msgs/Imu"); }
+Ros2Schema string_schema() { return schema("std_msgs/String"); }
 Ros2Schema twist_schema() { return schema("geometry_msgs/Twist"); }
 Ros2Schema odometry_schema() { return schema("nav_msgs/Odometry"); }
 Ros2Schema tf_message_schema() { return schema("tf2_msgs/TFMessage"); }

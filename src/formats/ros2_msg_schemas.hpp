@@ -18,6 +18,7 @@ struct Ros2Schema {
 
 Ros2Schema point_cloud2_schema();
 Ros2Schema imu_schema();
+Ros2Schema string_schema();
 Ros2Schema twist_schema();
 Ros2Schema odometry_schema();
 Ros2Schema tf_message_schema();

@@ -157,6 +157,17 @@ Imu decode_imu(std::string_view cdr) {
   return m;
 }
 
+std::string encode(const String& m) {
+  CdrWriter w;
+  w.put_string(m.data);
+  return w.take();
+}
+
+String decode_string(std::string_view cdr) {
+  CdrReader r(cdr, "std_msgs/msg/String");
+  return {r.get_string("data")};
+}
+
 std::string encode(const Twist& m) {
   CdrWriter w;
   put(w, m);

@@ -37,6 +37,11 @@ struct Pose {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
 };
 
+/// std_msgs/String.
+struct String {
+  std::string data;
+};
+
 /// geometry_msgs/Twist.
 struct Twist {
   Eigen::Vector3d linear = Eigen::Vector3d::Zero();
@@ -99,12 +104,14 @@ struct TFMessage {
 
 std::string encode(const PointCloud2& m);
 std::string encode(const Imu& m);
+std::string encode(const String& m);
 std::string encode(const Twist& m);
 std::string encode(const Odometry& m);
 std::string encode(const TFMessage& m);
 
 PointCloud2 decode_point_cloud2(std::string_view cdr);
 Imu decode_imu(std::string_view cdr);
+String decode_string(std::string_view cdr);
 Twist decode_twist(std::string_view cdr);
 Odometry decode_odometry(std::string_view cdr);
 TFMessage decode_tf_message(std::string_view cdr);

@@ -62,7 +62,10 @@ T to_integer(double v, T fallback) {
 
 }  // namespace
 
-PointCloud2 to_point_cloud2(const PointFrame& frame, const std::string& frame_id) {
+namespace {
+
+// Everything of the message but the point data: the header, the layout above, is_dense.
+PointCloud2 livox_layout(const PointFrame& frame, const std::string& frame_id) {
   PointCloud2 c;
   c.header.stamp = Time::from_seconds(frame.stamp);
   c.header.frame_id = frame_id;
@@ -74,21 +77,52 @@ PointCloud2 to_point_cloud2(const PointFrame& frame, const std::string& frame_id
               {"timestamp", 18, PointField::kFloat64, 1}, {"label", 26, PointField::kInt32, 1}};
   c.point_step = kLivoxLabelledPointStep;
   c.row_step = c.point_step * c.width;
-  c.data.assign(static_cast<std::size_t>(c.row_step), '\0');
+  c.is_dense = true;
+  return c;
+}
+
+// The frame's points in that layout: point_step bytes each at `p`.
+void pack_points(const PointFrame& frame, char* p) {
   const double stamp_ns = frame.stamp * 1e9;
-  char* p = c.data.data();
   for (const LidarPoint& q : frame.points) {
     store(p + 0, q.x);
     store(p + 4, q.y);
     store(p + 8, q.z);
     store(p + 12, q.intensity);
+    store<std::uint8_t>(p + 16, 0);  // tag
     store(p + 17, q.line);
     store(p + 18, stamp_ns + 1e9 * static_cast<double>(q.dt));
     store(p + 26, q.label);
     p += kLivoxLabelledPointStep;
   }
-  c.is_dense = true;
+}
+
+}  // namespace
+
+PointCloud2 to_point_cloud2(const PointFrame& frame, const std::string& frame_id) {
+  PointCloud2 c = livox_layout(frame, frame_id);
+  c.data.resize(static_cast<std::size_t>(c.row_step));
+  pack_points(frame, c.data.data());
   return c;
+}
+
+PointCloud2Cdr::PointCloud2Cdr(const PointFrame& frame, const std::string& frame_id) : frame_(frame) {
+  // Encoded without data, the message ends in the data's u32 length (0) and the is_dense byte;
+  // the point bytes go between them and need no alignment (uint8[]).
+  head_ = encode(livox_layout(frame, frame_id));
+  head_.resize(head_.size() - 5);
+}
+
+std::size_t PointCloud2Cdr::size() const {
+  return head_.size() + 4 + frame_.points.size() * kLivoxLabelledPointStep + 1;
+}
+
+void PointCloud2Cdr::write_to(char* out) const {
+  std::memcpy(out, head_.data(), head_.size());
+  out += head_.size();
+  store(out, static_cast<std::uint32_t>(frame_.points.size() * kLivoxLabelledPointStep));
+  pack_points(frame_, out + 4);
+  store<std::uint8_t>(out + 4 + frame_.points.size() * kLivoxLabelledPointStep, 1);  // is_dense
 }
 
 PointFrame from_point_cloud2(const PointCloud2& cloud, std::size_t* dropped) {

@@ -25,6 +25,21 @@ inline constexpr std::uint32_t kLivoxLabelledPointStep = 30;
 /// `frame` (points in the sensor frame) as a PointCloud2 in `frame_id`.
 PointCloud2 to_point_cloud2(const PointFrame& frame, const std::string& frame_id);
 
+/// The CDR bytes of `encode(to_point_cloud2(frame, frame_id))`, written in place without
+/// building the message: `size()` bytes at `write_to(out)`. A LiDAR frame is most of what a log
+/// holds, and this puts it straight into the MCAP chunk (one copy instead of three).
+class PointCloud2Cdr {
+ public:
+  /// Keeps a reference to `frame`, which must outlive this object.
+  PointCloud2Cdr(const PointFrame& frame, const std::string& frame_id);
+  std::size_t size() const;
+  void write_to(char* out) const;
+
+ private:
+  const PointFrame& frame_;
+  std::string head_;  ///< everything before the point data's length
+};
+
 /// Back to a frame. Needs FLOAT32 x, y, z and a time field (above); intensity, line and label
 /// are used when present. Throws FormatError when the layout lies: point_step smaller than its
 /// fields, data size not width * height * point_step, big-endian data, a field past the point.

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "behavior/conflict_manager.hpp"
@@ -51,5 +52,12 @@ struct CycleDiagnostics {
 
   StageTimings timings;
 };
+
+/// The behaviour state as the node publishes it: "AVOIDING", or "IDLE: stopped: lidar stale ...".
+inline std::string state_text(behavior::State state, std::string_view stop_reason) {
+  std::string s = behavior::to_string(state);
+  if (!stop_reason.empty()) (s += ": stopped: ") += stop_reason;
+  return s;
+}
 
 }  // namespace stepaside::pipeline

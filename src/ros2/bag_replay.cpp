@@ -10,14 +10,13 @@
 #include <optional>
 #include <stdexcept>
 
-#include "formats/foxglove_messages.hpp"
-#include "formats/foxglove_schemas.hpp"
 #include "formats/format_error.hpp"
 #include "formats/mcap_reader.hpp"
 #include "formats/mcap_writer.hpp"
 #include "formats/ros2_msg_schemas.hpp"
 #include "formats/ros2_msgs.hpp"
 #include "formats/ros2_point_cloud.hpp"
+#include "pipeline/mcap_topics.hpp"
 #include "pipeline/pipeline.hpp"
 #include "ros2/initial_pose.hpp"
 #include "ros2/livox_cdr.hpp"
@@ -77,31 +76,6 @@ nlohmann::json tracks_json(const pipeline::CycleDiagnostics& d) {
   return tracks;
 }
 
-formats::foxglove::SceneUpdate tracks_scene(const pipeline::CycleDiagnostics& d, double t, const std::string& frame) {
-  formats::foxglove::SceneUpdate u;
-  u.deletions.push_back({t, formats::foxglove::SceneEntityDeletion::kAll, ""});
-  for (const auto& tr : d.tracks) {
-    formats::foxglove::SceneEntity e;
-    e.stamp = t;
-    e.frame_id = frame;
-    e.id = fmt::format("track {}", tr.id);
-    formats::foxglove::CylinderPrimitive c;
-    c.pose = Pose3::from_pose2(Pose2(tr.position, 0.0), 0.85);
-    c.size = {0.5, 0.5, 1.7};
-    const bool risky = tr.conflict && tr.conflict->risk;
-    c.color = risky ? formats::foxglove::Color{0.9, 0.1, 0.1, 0.8} : formats::foxglove::Color{0.1, 0.8, 0.2, 0.8};
-    e.cylinders.push_back(c);
-    if (!tr.horizon.empty()) {
-      formats::foxglove::LinePrimitive l;
-      for (const auto& h : tr.horizon) l.points.emplace_back(h.mean.x(), h.mean.y(), 0.05);
-      l.color = c.color;
-      e.lines.push_back(l);
-    }
-    u.entities.push_back(std::move(e));
-  }
-  return u;
-}
-
 }  // namespace
 
 nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& config,
@@ -135,10 +109,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
   std::map<std::uint16_t, std::uint16_t> copied_schema;
   const auto twist = formats::ros2::twist_schema();
   const std::uint16_t cmd_channel = out.add_channel(out.add_schema(twist.name, "ros2msg", twist.text), "/cmd_vel", "cdr");
-  const auto scene = formats::foxglove::scene_update_schema();
-  const std::uint16_t tracks_channel =
-      out.add_channel(out.add_schema(scene.name, "jsonschema", scene.text), "/stepaside/tracks", "json");
-  const std::string& frame = config.map_frame;
+  pipeline::McapTopics topics(out, config.map_frame);
 
   // Every cycle due before a message stamped t, i.e. at most t - kCycleStampTolerance.
   auto step_until = [&](double t) {
@@ -154,7 +125,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
       tw.linear = {cmd.vx, cmd.vy, 0.0};
       tw.angular = {0.0, 0.0, cmd.wz};
       out.write(cmd_channel, ns, ns, formats::ros2::encode(tw));
-      out.write(tracks_channel, ns, ns, formats::foxglove::to_json(tracks_scene(d, ts + *epoch, frame)));
+      topics.write(pipe, ts + *epoch);
       diagnostics << nlohmann::json{{"t", ts},
                                     {"robot", {d.robot.x(), d.robot.y(), d.robot.yaw}},
                                     {"command", {d.command.vx, d.command.vy, d.command.wz}},

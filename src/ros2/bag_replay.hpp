@@ -13,9 +13,9 @@
 // Writes DIR/summary.json (topics, per-stream message counts with how many were dropped and
 // why, cycles, safety stops, behaviour transitions), DIR/diagnostics.jsonl (one line per
 // cycle) and DIR/run.mcap (the inputs as they were, plus /cmd_vel as geometry_msgs/Twist and
-// the tracks as foxglove.SceneUpdate). A message that does not decode is dropped and counted;
-// a bag that is not MCAP, or is truncated, gives a clear error (a truncated one after
-// replaying what it held).
+// the Pipeline's topics of pipeline/mcap_topics.hpp). A message that does not decode is
+// dropped and counted; a bag that is not MCAP, or is truncated, gives a clear error (a
+// truncated one after replaying what it held).
 
 #include <filesystem>
 #include <string>
@@ -35,7 +35,7 @@ struct ReplayConfig {
   double control_period = 0.1; ///< s
   std::vector<double> goal;    ///< [x, y, yaw] to go to; empty: stay
   std::vector<double> initial_pose;  ///< [x, y, z, yaw] of the base at the first LiDAR frame; empty: the odometry's own start
-  std::string map_frame = "odom";  ///< frame of the odometry's poses (and of the tracks written out)
+  std::string map_frame = "odom";  ///< frame of the odometry's poses (and of the Pipeline topics written out)
   pipeline::PipelineConfig pipeline;
 
   template <class V>
@@ -49,7 +49,7 @@ struct ReplayConfig {
     v("initial_pose", initial_pose,
       "[x, y, z, yaw] of the base in the map frame at the first LiDAR frame (full perception's odometry starts there); "
       "empty: the odometry initialises itself from a static period");
-    v("map_frame", map_frame, "frame of the odometry's poses and of the tracks in run.mcap");
+    v("map_frame", map_frame, "frame of the odometry's poses and of the Pipeline's topics in run.mcap (pipeline/mcap_topics.hpp)");
     v("pipeline", pipeline, "the Pipeline");
   }
 };

@@ -182,7 +182,7 @@ struct Ros2Node::Impl {
     ++stats.silence_stops;
     cmd_out.write(to_dds(Command{}));
     note_stop_reason(reason, "wall-clock watchdog");
-    std::string state = std::string(behavior::to_string(pipeline.diagnostics().state)) + ": stopped: " + reason;
+    std::string state = stepaside::pipeline::state_text(pipeline.diagnostics().state, reason);
     std_msgs_msg_dds__String_ s{state.data()};
     state_out.write(s);
   }
@@ -283,8 +283,7 @@ struct Ros2Node::Impl {
     if (d.avoidance)
       avoidance_out.write(to_dds_pose(Pose3::from_pose2(Pose2(d.avoidance->point, 0.0)), t_abs,
                                       config.map_frame.c_str()));
-    std::string state = behavior::to_string(d.state);
-    if (!d.stop_reason.empty()) state += ": stopped: " + d.stop_reason;
+    std::string state = stepaside::pipeline::state_text(d.state, d.stop_reason);
     std_msgs_msg_dds__String_ s{state.data()};
     state_out.write(s);
   }

@@ -62,6 +62,10 @@ TEST(CdrTest, EveryMessageRoundTrips) {
   EXPECT_EQ(imu.linear_acceleration_covariance[8], 0.04);
   EXPECT_EQ(imu.orientation_covariance[0], -1.0);
 
+  EXPECT_EQ(decode_string(encode(String{"avoiding: stopped: stale LiDAR"})).data, "avoiding: stopped: stale LiDAR");
+  EXPECT_EQ(encode(String{"ab"}), std::string("\x00\x01\x00\x00\x03\x00\x00\x00" "ab\x00", 11));
+  EXPECT_THROW(decode_string(std::string("\x00\x01\x00\x00\xff\x00\x00\x00" "ab", 10)), FormatError);
+
   const Twist tw = decode_twist(encode(Twist{{0.5, 0.1, 0.0}, {0.0, 0.0, -0.3}}));
   EXPECT_EQ(tw.linear.x(), 0.5);
   EXPECT_EQ(tw.angular.z(), -0.3);
@@ -106,6 +110,19 @@ TEST(CdrTest, EveryMessageRoundTrips) {
   EXPECT_EQ(pc.fields[6].offset, 18u);
   EXPECT_EQ(pc.fields[6].datatype, PointField::kFloat64);
   EXPECT_EQ(pc.data.size(), 5u * 30);
+}
+
+TEST(CdrTest, PointCloud2WrittenInPlaceIsTheEncodedMessage) {
+  // Frame ids of every length mod 4 shift the alignment of what follows the header.
+  PointFrame empty = sample_frame();
+  empty.points.clear();
+  for (const PointFrame& f : {sample_frame(), empty})
+    for (const std::string id : {"l", "li", "lid", "lida", "livox_frame"}) {
+      const PointCloud2Cdr cdr(f, id);
+      std::string bytes(cdr.size(), '\x7f');
+      cdr.write_to(bytes.data());
+      EXPECT_EQ(bytes, encode(to_point_cloud2(f, id))) << id << ", " << f.points.size() << " points";
+    }
 }
 
 TEST(CdrTest, TimeFromSecondsRoundsAndCarries) {

@@ -101,6 +101,68 @@ TEST_F(McapTest, LinearReadSeesTheSameMessagesInFileOrder) {
   }
 }
 
+TEST_F(McapTest, MessagesWrittenInPlaceReadBackLikeCopiedOnes) {
+  // Large in-place messages cross many chunk boundaries; the file must equal one written from copies.
+  McapWriterConfig config;
+  config.chunk_size = 1000;
+  auto write = [&](const std::filesystem::path& path, bool in_place) {
+    McapWriter w(path, config);
+    const auto c = w.add_channel(w.add_schema("test/Blob", "jsonschema", "{}"), "/big", "json");
+    for (int i = 0; i < 12; ++i) {
+      const std::string data(static_cast<std::size_t>(300 * i), static_cast<char>('a' + i));
+      if (in_place)
+        w.write(c, 10u * i, 10u * i, data.size(), [&](char* out) { std::memcpy(out, data.data(), data.size()); });
+      else
+        w.write(c, 10u * i, 10u * i, data);
+    }
+    w.close();
+    return path;
+  };
+  const auto in_place = write(dir_ / "in_place.mcap", true);
+  EXPECT_EQ(slurp(in_place), slurp(write(dir_ / "copied.mcap", false)));
+  const auto seen = read_all(McapReader::open(in_place));
+  ASSERT_EQ(seen.size(), 12u);
+  EXPECT_EQ(seen[0].data, "");
+  EXPECT_EQ(seen[11].data, std::string(3300, 'l'));
+}
+
+TEST_F(McapTest, TheBackgroundChunkThreadWritesTheSameFile) {
+  // Chunks are small, so many are in flight while messages and a late channel are added.
+  auto write = [&](const std::filesystem::path& path, bool background) {
+    McapWriterConfig config;
+    config.chunk_size = 300;
+    config.background = background;
+    McapWriter w(path, config);
+    const auto s = w.add_schema("test/Blob", "jsonschema", "{}");
+    const auto a = w.add_channel(s, "/a", "json");
+    for (int i = 0; i < 200; ++i) {
+      w.write(a, 10u * i, 10u * i, std::string(static_cast<std::size_t>(i % 50), 'x'));
+      if (i == 100) {
+        const auto b = w.add_channel(s, "/late", "json");
+        w.write(b, 5, 5, "{}");
+      }
+    }
+    w.close();
+    return path;
+  };
+  const auto background = write(dir_ / "background.mcap", true);
+  EXPECT_EQ(slurp(background), slurp(write(dir_ / "inline.mcap", false)));
+  EXPECT_EQ(read_all(McapReader::open(background)).size(), 201u);
+}
+
+TEST_F(McapTest, AFileThatCannotBeWrittenFailsAtCloseInBothModes) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  for (const bool background : {false, true}) {
+    McapWriterConfig config;
+    config.chunk_size = 1000;
+    config.background = background;
+    McapWriter w("/dev/full", config);
+    const auto c = w.add_channel(w.add_schema("test/Blob", "jsonschema", "{}"), "/a", "json");
+    for (int i = 0; i < 50; ++i) w.write(c, i, i, std::string(500, 'y'));
+    EXPECT_THROW(w.close(), std::runtime_error) << background;
+  }
+}
+
 TEST_F(McapTest, WithoutDataSectionCrcDataEndSaysNone) {
   McapWriterConfig config;
   config.data_section_crc = false;

@@ -22,3 +22,6 @@ node "$here/write_bag.mjs" "$work/sim/run.mcap" "$work/bag.mcap"
 "$bin" replay "$work/bag.mcap" --perception full --initial-pose 0 0 0.30 0 --goal 20 0 0 \
   --out "$work/replay" >"$work/replay.log" 2>&1 || { cat "$work/replay.log" >&2; exit 1; }
 node "$here/compare_replay.mjs" "$work/sim/report.html" "$work/replay/diagnostics.jsonl" --min-track-cycles 20
+# The replay's own run.mcap: the bag's messages as they were, /cmd_vel and the Pipeline's topics.
+node "$here/validate_mcap.mjs" "$work/replay/run.mcap" \
+  --topics /cmd_vel,/stepaside/tracks,/stepaside/avoidance,/stepaside/plan,/stepaside/dynamic_points,/stepaside/state
