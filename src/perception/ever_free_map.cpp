@@ -60,11 +60,7 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
   Block* block = nullptr;
   VoxelIndex last_voxel = VoxelIndex::Zero();
   std::int32_t last_index = -1;
-  // The lookups of hit_index_ are cache misses: the one of the point this many points ahead
-  // is started early, so that they overlap.
-  constexpr std::size_t kAhead = 8;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (i + kAhead < cloud.size()) hit_index_.prefetch(pack_key(map_.index_of(cloud.points[i + kAhead])));
     const float range = (cloud.points[i] - cloud.origins[i]).norm();
     if (!(range >= min_range && range <= max_range)) continue;
     const VoxelIndex vi = map_.index_of(cloud.points[i]);

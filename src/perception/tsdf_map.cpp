@@ -44,69 +44,40 @@ void TsdfMap::integrate(const PosedCloud& cloud, std::int32_t frame) {
 
   const float min_range = static_cast<float>(config_.min_range);
   const float max_range = static_cast<float>(config_.max_range);
-  // Point i's ray: false for a point that is ignored. Beyond max_range the return is not trusted
-  // as a surface, but the space in front of it is still seen to be free (Dynablox's allow_clear).
-  struct Ray {
-    Eigen::Vector3f dir;
-    float length;
-    bool surface;
-  };
-  auto ray_of = [&](std::size_t i, Ray& ray) {
+  const bool subsample = config_.end_subsampling > 0;
+  const float inv_cell = inv_voxel_size_ * static_cast<float>(config_.end_subsampling);
+  if (subsample) {
+    surface_ends_.reset(cloud.size() / 4);
+    clear_ends_.reset(cloud.size() / 16);
+  }
+  // The end cell of the previous ray of each kind (clear, surface): consecutive points of a scan
+  // line mostly end in one cell, and a repeat is known to be in the map without looking it up.
+  constexpr std::uint64_t kNoKey = ~0ULL;  // pack_key never sets the top bit
+  std::uint64_t last_cell[2] = {kNoKey, kNoKey};
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f d = cloud.points[i] - cloud.origins[i];
     const float range = d.norm();
-    if (!std::isfinite(range) || range < min_range) return false;
-    ray.surface = range <= max_range;
-    ray.dir = d / range;
-    ray.length = ray.surface ? range : max_range;
-    return true;
-  };
-  Ray ray;
-  if (config_.end_subsampling == 0) {
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (!ray_of(i, ray)) continue;
-      ++rays_cast_;
-      cast_ray(cloud.origins[i], ray.dir, ray.length, ray.surface, frame);
+    if (!std::isfinite(range) || range < min_range) continue;
+    // Beyond max_range the return is not trusted as a surface, but the space in front of it
+    // is still seen to be free (Dynablox's allow_clear).
+    const bool surface = range <= max_range;
+    const Eigen::Vector3f dir = d / range;
+    const float length = surface ? range : max_range;
+    if (subsample) {
+      // Cells are whole fractions of a voxel, so rays ending in one cell end in one voxel and
+      // walk back through the same voxels up to a cell's width apart.
+      const Eigen::Vector3f end = cloud.origins[i] + length * dir;
+      const std::uint64_t cell = pack_key(voxel_index_of(end, inv_cell));
+      std::uint64_t& last = last_cell[surface ? 1 : 0];
+      const bool repeat = cell == last;
+      last = cell;
+      if (repeat || !(surface ? surface_ends_ : clear_ends_).try_emplace(cell, 0).second) {
+        ++rays_subsampled_;
+        continue;
+      }
     }
-    return;
-  }
-
-  // Subsampled: first every ray's end cell, then the rays whose end cell is new this frame.
-  // Cells are whole fractions of a voxel, so rays ending in one cell end in one voxel and walk
-  // back through the same voxels up to a cell's width apart. Knowing the cells beforehand lets
-  // the lookup of a cell a few rays ahead start early (the lookups are cache misses).
-  const float inv_cell = inv_voxel_size_ * static_cast<float>(config_.end_subsampling);
-  end_cells_.resize(cloud.size());
-  end_kinds_.resize(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!ray_of(i, ray)) {
-      end_kinds_[i] = kIgnored;
-      continue;
-    }
-    end_cells_[i] = pack_key(voxel_index_of(cloud.origins[i] + ray.length * ray.dir, inv_cell));
-    end_kinds_[i] = ray.surface ? kSurface : kClear;
-  }
-  VoxelKeyMap* ends[3] = {nullptr, &clear_ends_, &surface_ends_};  // by kind
-  surface_ends_.reset(cloud.size() / 4);
-  clear_ends_.reset(cloud.size() / 16);
-  // The end cell of the previous ray of each kind: consecutive points of a scan line mostly end
-  // in one cell, and a repeat is known to be in the map without looking it up again.
-  constexpr std::uint64_t kNoKey = ~0ULL;  // pack_key never sets the top bit
-  std::uint64_t last_cell[3] = {kNoKey, kNoKey, kNoKey};
-  constexpr std::size_t kAhead = 8;  // rays; a lookup's miss takes about as long as 8 rays' work
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (i + kAhead < cloud.size() && end_kinds_[i + kAhead] != kIgnored)
-      ends[end_kinds_[i + kAhead]]->prefetch(end_cells_[i + kAhead]);
-    const std::uint8_t kind = end_kinds_[i];
-    if (kind == kIgnored) continue;
-    const bool repeat = end_cells_[i] == last_cell[kind];
-    last_cell[kind] = end_cells_[i];
-    if (repeat || !ends[kind]->try_emplace(end_cells_[i], 0).second) {
-      ++rays_subsampled_;
-      continue;
-    }
-    ray_of(i, ray);
     ++rays_cast_;
-    cast_ray(cloud.origins[i], ray.dir, ray.length, ray.surface, frame);
+    cast_ray(cloud.origins[i], dir, length, surface, frame);
   }
 }
 

@@ -81,9 +81,6 @@ class TsdfMap {
   BlockGrid blocks_;
   std::vector<Block*> touched_;
   VoxelKeyMap surface_ends_, clear_ends_;  ///< end cells of this frame's rays, by kind
-  enum : std::uint8_t { kIgnored = 0, kClear = 1, kSurface = 2 };
-  std::vector<std::uint64_t> end_cells_;  ///< per point of the frame: its ray's end cell
-  std::vector<std::uint8_t> end_kinds_;   ///< per point: kIgnored, kClear or kSurface
   std::size_t rays_cast_ = 0, rays_subsampled_ = 0;
 };
 

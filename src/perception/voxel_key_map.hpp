@@ -51,16 +51,6 @@ class VoxelKeyMap {
     return -1;
   }
 
-  /// Starts loading the slot `key` hashes to into the cache. The map's probes are cache misses
-  /// (keys are scattered on purpose); a caller that knows its next keys issues this a few keys
-  /// ahead so that those misses overlap instead of following one another.
-  void prefetch(std::uint64_t key) const {
-    if (keys_.empty()) return;
-    const std::size_t i = home(key);
-    __builtin_prefetch(&keys_[i]);
-    __builtin_prefetch(&values_[i]);
-  }
-
   std::size_t size() const { return size_; }
 
  private:
