@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/cpu_time.hpp"
+#include "core/statistics.hpp"
 #include "eval/lio_report.hpp"
 #include "eval/progress.hpp"
 #include "eval/sim_run.hpp"
@@ -21,15 +22,6 @@ namespace stepaside::eval {
 namespace {
 
 constexpr double kRpeDistance = 10.0;  // m
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 

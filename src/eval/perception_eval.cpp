@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/cpu_time.hpp"
+#include "core/statistics.hpp"
 #include "eval/perception_report.hpp"
 #include "eval/sim_run.hpp"
 #include "lio/make_odometry.hpp"
@@ -21,15 +22,6 @@ namespace stepaside::eval {
 std::vector<std::string> pose_source_names() { return {"truth", "pointwise", "frame"}; }
 
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
@@ -187,8 +179,8 @@ class Scorer {
             {"id_switches", switches},
             {"velocity_rmse_mps", number_or_null(rms(velocity_sq_))},
             {"first_detection_latency_s", number_or_null(latency)},
-            {"ms_per_frame_median", number_or_null(quantile(ms_, 0.5))},
-            {"ms_per_frame_p99", number_or_null(quantile(ms_, 0.99))}};
+            {"ms_per_frame_median", number_or_null(percentile(ms_, 0.5))},
+            {"ms_per_frame_p99", number_or_null(percentile(ms_, 0.99))}};
   }
 
   nlohmann::json details() const {
@@ -337,8 +329,8 @@ PerceptionEvalResult run_kitti_perception_eval(const std::vector<perception::Pos
   for (double d : dynamic) dyn_sum += d;
   r.summary = {{"false_tracks_per_min", number_or_null(minutes > 0 ? static_cast<double>(confirmed.size()) / minutes : std::nan(""))},
                {"dynamic_points_per_scan", number_or_null(dynamic.empty() ? std::nan("") : dyn_sum / static_cast<double>(dynamic.size()))},
-               {"ms_per_frame_median", number_or_null(quantile(ms, 0.5))},
-               {"ms_per_frame_p99", number_or_null(quantile(ms, 0.99))}};
+               {"ms_per_frame_median", number_or_null(percentile(ms, 0.5))},
+               {"ms_per_frame_p99", number_or_null(percentile(ms, 0.99))}};
   r.details = {{"scans", scans.size()},
                {"confirmed_tracks", confirmed.size()},
                {"dynamic_points", dynamic},

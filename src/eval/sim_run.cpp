@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/statistics.hpp"
 #include "eval/pipeline_controller.hpp"
 #include "eval/progress.hpp"
 #include "eval/run_metrics.hpp"
@@ -82,15 +83,13 @@ std::vector<PersonOutcome> outcomes(const std::vector<sim::PersonState>& people)
   return out;
 }
 
-// Nearest-rank percentile of each stage over the cycles.
+// Each stage's percentile over the cycles.
 pipeline::StageTimings stage_percentile(const std::vector<pipeline::CycleDiagnostics>& cycles, double q) {
   const auto pick = [&](double pipeline::StageTimings::*field) {
     std::vector<double> v;
     v.reserve(cycles.size());
     for (const auto& c : cycles) v.push_back(c.timings.*field);
-    const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-    return v[k];
+    return percentile(std::move(v), q);
   };
   using T = pipeline::StageTimings;
   return {pick(&T::odometry), pick(&T::perception), pick(&T::prediction),

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "core/statistics.hpp"
+
 namespace stepaside::ros2 {
 
 std::string stop_kind(std::string_view reason) {
@@ -11,11 +13,7 @@ std::string stop_kind(std::string_view reason) {
 }
 
 double overhead_percentile(const NodeStats& stats, double q) {
-  if (stats.overhead_ms.empty()) return 0.0;
-  std::vector<double> v = stats.overhead_ms;
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
+  return stats.overhead_ms.empty() ? 0.0 : percentile(stats.overhead_ms, q);
 }
 
 std::string describe(const NodeStats& s) {
