@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "eval/run_report.hpp"
 #include "formats/yaml_config.hpp"
 #include "ros2/bag_replay.hpp"
 
@@ -33,7 +34,22 @@ void run_replay(const ReplayArgs& args) {
   if (args.accel_in_g) c.imu_accel_in_g = *args.accel_in_g;
   if (!args.initial_pose.empty()) c.initial_pose = args.initial_pose;
   if (!args.goal.empty()) c.goal = args.goal;
-  const nlohmann::json s = ros2::replay_bag(args.bag, c, args.out);
+  // The report draws what the Pipeline saw and decided; a bag has no ground truth and no map.
+  sim::Scenario sc;
+  sc.name = args.bag.stem().string();
+  sc.description = fmt::format("replay of {}, {} perception, {}.", args.bag.filename().string(),
+                               c.pipeline.perception, c.pipeline.strategy);
+  if (c.initial_pose.size() == 4) sc.robot.start = Pose2(c.initial_pose[0], c.initial_pose[1], c.initial_pose[3]);
+  if (c.goal.size() == 3) sc.robot.task = Task::go_to(Pose2(c.goal[0], c.goal[1], c.goal[2]));
+  const sim::StaticWorld no_map;
+  eval::RunReportBuilder report(sc, no_map, "replay", Pose3());
+  double last_cycle = 0.0;
+  const nlohmann::json s = ros2::replay_bag(args.bag, c, args.out, [&](const pipeline::Pipeline& p) {
+    report.add_cycle(p);
+    last_cycle = p.diagnostics().t;
+  });
+  report.set_duration(last_cycle);
+  report.write(args.out / "report.html", s);
   fmt::print("replay {}: LiDAR {} ({} used, {} dropped), IMU {} ({} used, {} dropped), odometry {} ({} used, {} dropped)\n",
              args.bag.string(), s["topics"]["lidar"].get<std::string>(), s["lidar"]["used"].get<std::size_t>(),
              s["lidar"]["dropped"].get<std::size_t>(), s["topics"]["imu"].get<std::string>(),
@@ -42,8 +58,9 @@ void run_replay(const ReplayArgs& args) {
              s["odometry"]["dropped"].get<std::size_t>());
   fmt::print("  {} cycles ({} safety stops)\n", s["cycles"].get<std::size_t>(), s["stopped_cycles"].get<std::size_t>());
   if (!s["input_error"].get<std::string>().empty()) fmt::print("  input error: {}\n", s["input_error"].get<std::string>());
-  fmt::print("  summary: {}\n  diagnostics: {}\n  MCAP log: {}\n", (args.out / "summary.json").string(),
+  fmt::print("  summary: {}\n  diagnostics: {}\n  MCAP log (Foxglove): {}\n", (args.out / "summary.json").string(),
              (args.out / "diagnostics.jsonl").string(), (args.out / "run.mcap").string());
+  fmt::print("report: {}\n", std::filesystem::absolute(args.out / "report.html").string());
 }
 
 }  // namespace

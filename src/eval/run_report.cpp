@@ -10,7 +10,6 @@
 #include <optional>
 #include <stdexcept>
 
-#include "eval/pipeline_controller.hpp"
 
 namespace stepaside::eval {
 
@@ -166,7 +165,7 @@ RunReportBuilder::RunReportBuilder(const sim::Scenario& sc, const sim::StaticWor
 }
 
 void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double>& clearances,
-                           const PipelineController* pipeline) {
+                           const pipeline::Pipeline* pipeline) {
   const sim::GroundTruth& truth = data.truth;
   nlohmann::json people = nlohmann::json::array();
   double min_clearance = std::numeric_limits<double>::infinity();
@@ -188,18 +187,12 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
   const Time keep_from = data.time - 0.25;
   recent_poses_.erase(recent_poses_.begin(),
                       std::find_if(recent_poses_.begin(), recent_poses_.end(), [&](const StampedPose& p) { return p.t >= keep_from; }));
-  // The points to draw, with their label (0 static, > 0 dynamic). In full perception they are
-  // the pipeline's: placed by its odometry and labelled by its free-space test. Otherwise the
-  // newest frame with the simulator's labels, each point placed with the true pose at its time.
+  // The points to draw. In full perception they are the pipeline's: placed by its odometry and
+  // labelled by its free-space test. Otherwise the newest frame with the simulator's labels,
+  // each point placed with the true pose at its time.
   std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept;
-  const bool pipeline_points = pipeline && pipeline->pipeline().config().perception == "full";
-  const auto in_band = [&](const Eigen::Vector3d& w) { return w.z() > config_.floor_height && w.z() < config_.top_height; };
-  if (pipeline_points && !data.lidar_frames.empty()) {
-    const pipeline::PerceptionFrontEnd& perception = pipeline->pipeline().perception();
-    for (const Eigen::Vector3d& w : perception.static_points())
-      if (in_band(w)) kept.emplace_back(w, kLabelStatic);
-    for (const Eigen::Vector3d& w : perception.dynamic_points())
-      if (in_band(w)) kept.emplace_back(w, 1);
+  if (pipeline && pipeline->config().perception == "full") {
+    if (!data.lidar_frames.empty()) kept = pipeline_points(*pipeline);
   } else if (!data.lidar_frames.empty()) {
     const PointFrame& f = data.lidar_frames.back();
     // Place candidate points (a few times the display budget, evenly thinned) with the pose at
@@ -215,37 +208,73 @@ void RunReportBuilder::add(const sim::SensorData& data, const std::vector<double
       if (in_band(w)) kept.emplace_back(w, p.label);
     }
   }
-  if (!kept.empty()) {
-    // Dynamic points are few and they matter: all of them (up to the budget) go first, the
-    // static ones are thinned evenly to what is left of it.
-    const auto first_static = std::stable_partition(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; });
-    const std::size_t budget = static_cast<std::size_t>(config_.max_points_per_frame);
-    const auto dynamic = static_cast<std::size_t>(first_static - kept.begin());
-    std::string xy, labels;
-    const auto append = [&](std::size_t from, std::size_t to, std::size_t room) {
-      const std::size_t n = to - from;
-      if (n == 0 || room == 0) return;
-      const std::size_t stride = std::max<std::size_t>(1, (n + room - 1) / room);
-      for (std::size_t i = from; i < to; i += stride) {
-        const auto& [w, label] = kept[i];
-        append_hundredths(xy, w.x());
-        append_hundredths(xy, w.y());
-        labels += static_cast<char>(std::clamp(label, 0, 255));
-      }
-    };
-    append(0, dynamic, budget);
-    append(dynamic, kept.size(), budget - std::min(dynamic, budget));
-    frame["lidar"] = {{"xy", base64(xy)}, {"labels", base64(labels)}};
-  }
-  // The cycle stepped on this period's data (the controller has already been stepped), once it
-  // has stepped at all: the first period's frame shows the scene before the first command.
-  if (pipeline && !pipeline->history().empty()) frame["cycle"] = cycle_json(pipeline->history().back(), *pipeline);
+  add_lidar(frame, std::move(kept));
+  if (pipeline) frame["cycle"] = cycle_json(*pipeline);
   data_["frames"].push_back(std::move(frame));
 }
 
-nlohmann::json RunReportBuilder::cycle_json(const pipeline::CycleDiagnostics& cycle, const PipelineController& controller) {
+void RunReportBuilder::add_cycle(const pipeline::Pipeline& pipeline) {
+  const pipeline::CycleDiagnostics& d = pipeline.diagnostics();
+  const Command v = pipeline.perception().velocity();
+  nlohmann::json frame{{"t", round_to(d.t, 1e-4)},
+                       {"robot", {round_to(d.robot.x(), 0.001), round_to(d.robot.y(), 0.001), round_to(d.robot.yaw, 0.001)}},
+                       {"speed", std::isfinite(v.vx) && std::isfinite(v.vy) ? round_to(std::hypot(v.vx, v.vy), 0.001) : 0.0},
+                       {"people", nlohmann::json::array()},
+                       {"clearance", nullptr}};
+  add_lidar(frame, pipeline_points(pipeline));
+  frame["cycle"] = cycle_json(pipeline);
+  data_["frames"].push_back(std::move(frame));
+}
+
+void RunReportBuilder::set_duration(double seconds) {
+  if (!(std::isfinite(seconds) && seconds >= 0.0))
+    throw std::invalid_argument(fmt::format("run report: duration {} is not a time", seconds));
+  data_["duration"] = seconds;
+}
+
+bool RunReportBuilder::in_band(const Eigen::Vector3d& w) const {
+  return w.z() > config_.floor_height && w.z() < config_.top_height;
+}
+
+std::vector<std::pair<Eigen::Vector3d, std::int32_t>> RunReportBuilder::pipeline_points(
+    const pipeline::Pipeline& pipeline) const {
+  std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept;
+  const pipeline::PerceptionFrontEnd& perception = pipeline.perception();
+  for (const Eigen::Vector3d& w : perception.static_points())
+    if (in_band(w)) kept.emplace_back(w, kLabelStatic);
+  for (const Eigen::Vector3d& w : perception.dynamic_points())
+    if (in_band(w)) kept.emplace_back(w, 1);
+  return kept;
+}
+
+void RunReportBuilder::add_lidar(nlohmann::json& frame, std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept) const {
+  if (kept.empty()) return;
+  // Dynamic points are few and they matter: all of them (up to the budget) go first, the
+  // static ones are thinned evenly to what is left of it.
+  const auto first_static = std::stable_partition(kept.begin(), kept.end(), [](const auto& p) { return p.second > 0; });
+  const std::size_t budget = static_cast<std::size_t>(config_.max_points_per_frame);
+  const auto dynamic = static_cast<std::size_t>(first_static - kept.begin());
+  std::string xy, labels;
+  const auto append = [&](std::size_t from, std::size_t to, std::size_t room) {
+    const std::size_t n = to - from;
+    if (n == 0 || room == 0) return;
+    const std::size_t stride = std::max<std::size_t>(1, (n + room - 1) / room);
+    for (std::size_t i = from; i < to; i += stride) {
+      const auto& [w, label] = kept[i];
+      append_hundredths(xy, w.x());
+      append_hundredths(xy, w.y());
+      labels += static_cast<char>(std::clamp(label, 0, 255));
+    }
+  };
+  append(0, dynamic, budget);
+  append(dynamic, kept.size(), budget - std::min(dynamic, budget));
+  frame["lidar"] = {{"xy", base64(xy)}, {"labels", base64(labels)}};
+}
+
+nlohmann::json RunReportBuilder::cycle_json(const pipeline::Pipeline& pipeline) {
+  const pipeline::CycleDiagnostics& cycle = pipeline.diagnostics();
   if (data_["pipeline"].is_null()) {
-    const pipeline::PipelineConfig& pc = controller.pipeline().config();
+    const pipeline::PipelineConfig& pc = pipeline.config();
     // Which label colours the LiDAR points: the pipeline's own detection in full perception,
     // the simulator's ground truth otherwise (truth perception uses those labels itself).
     data_["pipeline"] = {{"perception", pc.perception},
@@ -293,7 +322,7 @@ nlohmann::json RunReportBuilder::cycle_json(const pipeline::CycleDiagnostics& cy
   if (!cycle.planner_status.empty()) j["planner"] = cycle.planner_status;
   if (cycle.avoidance) {
     j["avoidance"] = avoidance_json(*cycle.avoidance, cycle.field_goal);
-    const int field = field_snapshot(cycle.t, controller.pipeline().local_costmap(), controller.pipeline().potential_field());
+    const int field = field_snapshot(cycle.t, pipeline.local_costmap(), pipeline.potential_field());
     if (field >= 0) j["field"] = field;
   }
   return j;

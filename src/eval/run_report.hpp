@@ -17,23 +17,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pipeline/diagnostics.hpp"
+#include "pipeline/pipeline.hpp"
 #include "sim/controller.hpp"
 #include "sim/scenario.hpp"
 #include "sim/world.hpp"
 
-namespace stepaside::planning {
-class LocalCostmap;
-class PotentialField;
-}  // namespace stepaside::planning
-
 namespace stepaside::eval {
-
-class PipelineController;
 
 struct RunReportConfig {
   int max_points_per_frame = 1500;  ///< LiDAR points kept per frame for display
@@ -63,10 +59,15 @@ class RunReportBuilder {
   RunReportBuilder(const sim::Scenario& scenario, const sim::StaticWorld& world, std::string controller,
                    const Pose3& T_base_lidar, const RunReportConfig& config = {});
   /// One control period: the truth, the new LiDAR frames, each person's clearance to the robot
-  /// and, when the controller is a Pipeline, the controller itself (its latest cycle's
-  /// diagnostics and potential field are recorded; null for other controllers).
+  /// and, when the controller is a Pipeline that has stepped on this data, the Pipeline (its
+  /// cycle's diagnostics and potential field are recorded; null for other controllers).
   void add(const sim::SensorData& data, const std::vector<double>& clearances,
-           const PipelineController* pipeline = nullptr);
+           const pipeline::Pipeline* pipeline = nullptr);
+  /// One cycle of a Pipeline run without ground truth (a replayed bag): the robot where the
+  /// Pipeline puts it, the LiDAR points as it placed and labelled them, its tracks, no people.
+  void add_cycle(const pipeline::Pipeline& pipeline);
+  /// The length of the timeline, s (the scenario's duration unless set).
+  void set_duration(double seconds);
   /// Writes report.html with `summary` shown beside the replay.
   void write(const std::filesystem::path& path, const nlohmann::json& summary) const;
 
@@ -75,7 +76,12 @@ class RunReportBuilder {
   int dropped_non_finite() const { return dropped_non_finite_; }
 
  private:
-  nlohmann::json cycle_json(const pipeline::CycleDiagnostics& cycle, const PipelineController& controller);
+  nlohmann::json cycle_json(const pipeline::Pipeline& pipeline);
+  /// frame["lidar"] from the points to draw (label 0 static, > 0 dynamic), within the budget.
+  void add_lidar(nlohmann::json& frame, std::vector<std::pair<Eigen::Vector3d, std::int32_t>> kept) const;
+  /// The Pipeline's own points (map frame, its free-space test's labels) between floor and top.
+  std::vector<std::pair<Eigen::Vector3d, std::int32_t>> pipeline_points(const pipeline::Pipeline& pipeline) const;
+  bool in_band(const Eigen::Vector3d& w) const;  ///< between floor_height and top_height
   nlohmann::json track_json(const pipeline::TrackDiagnostics& track, Time now);
   nlohmann::json avoidance_json(const planning::AvoidanceChoice& choice, const Eigen::Vector2d& field_goal);
   /// Index into data_["fields"] of a snapshot of the field for this cycle (a new one at most

@@ -133,10 +133,10 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
     const sim::SensorData& data = sim.advance(cmd);
     cmd = controller->step(data);
     const auto* pipeline_controller = dynamic_cast<const PipelineController*>(controller.get());
-    if (options.report) report.add(data, sim.person_clearances(), pipeline_controller);
+    const pipeline::Pipeline* pipe = pipeline_controller ? &pipeline_controller->pipeline() : nullptr;
+    if (options.report) report.add(data, sim.person_clearances(), pipe);
     traces.run.push_back(trace_sample(data.truth, sim.person_clearances()));
-    if (options.on_period)
-      options.on_period(sim, data, pipeline_controller ? &pipeline_controller->pipeline() : nullptr);
+    if (options.on_period) options.on_period(sim, data, pipe);
     if (recorder) {
       for (const auto& f : data.lidar_frames) recorder->write(f);
       for (const auto& s : data.imu) recorder->write(s);

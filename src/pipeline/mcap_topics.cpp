@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -18,6 +19,10 @@ namespace stepaside::pipeline {
 namespace fg = formats::foxglove;
 
 namespace {
+
+constexpr std::array<std::string_view, 6> kTopics{"/stepaside/tracks",         "/stepaside/avoidance",
+                                                  "/stepaside/plan",           "/stepaside/potential_field",
+                                                  "/stepaside/dynamic_points", "/stepaside/state"};
 
 constexpr fg::Color kAtRisk{0.9, 0.15, 0.1, 0.8};
 constexpr fg::Color kNoRisk{0.1, 0.75, 0.25, 0.8};
@@ -221,13 +226,18 @@ McapTopics::McapTopics(formats::McapWriter& writer, std::string frame, McapTopic
     return writer_.add_channel(writer_.add_schema(s.name, "jsonschema", s.text), topic, "json");
   };
   const std::uint16_t scene = writer_.add_schema(fg::scene_update_schema().name, "jsonschema", fg::scene_update_schema().text);
-  tracks_ = writer_.add_channel(scene, "/stepaside/tracks", "json");
-  avoidance_ = writer_.add_channel(scene, "/stepaside/avoidance", "json");
-  plan_ = writer_.add_channel(scene, "/stepaside/plan", "json");
-  field_ = json(fg::grid_schema(), "/stepaside/potential_field");
-  dynamic_points_ = json(fg::point_cloud_schema(), "/stepaside/dynamic_points");
+  const auto topic = [](std::size_t i) { return std::string(kTopics[i]); };
+  tracks_ = writer_.add_channel(scene, topic(0), "json");
+  avoidance_ = writer_.add_channel(scene, topic(1), "json");
+  plan_ = writer_.add_channel(scene, topic(2), "json");
+  field_ = json(fg::grid_schema(), topic(3));
+  dynamic_points_ = json(fg::point_cloud_schema(), topic(4));
   const auto string = formats::ros2::string_schema();
-  state_ = writer_.add_channel(writer_.add_schema(string.name, "ros2msg", string.text), "/stepaside/state", "cdr");
+  state_ = writer_.add_channel(writer_.add_schema(string.name, "ros2msg", string.text), topic(5), "cdr");
+}
+
+bool McapTopics::writes(std::string_view topic) {
+  return std::find(kTopics.begin(), kTopics.end(), topic) != kTopics.end();
 }
 
 void McapTopics::write_json(std::uint16_t channel, double stamp, const std::string& json) {

@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "formats/mcap_writer.hpp"
 #include "pipeline/pipeline.hpp"
@@ -48,6 +49,9 @@ class McapTopics {
   /// max_candidates < 0, ellipse_stride < 1 or
   /// field_cell <= 0.
   McapTopics(formats::McapWriter& writer, std::string frame, McapTopicsConfig config = {});
+
+  /// Whether `topic` is one of the topics above.
+  static bool writes(std::string_view topic);
 
   /// The cycle `pipeline.diagnostics()` describes, stamped `stamp` (s on the file's clock).
   void write(const Pipeline& pipeline, double stamp);

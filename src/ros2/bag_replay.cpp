@@ -79,7 +79,8 @@ nlohmann::json tracks_json(const pipeline::CycleDiagnostics& d) {
 }  // namespace
 
 nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& config,
-                          const std::filesystem::path& out_dir) {
+                          const std::filesystem::path& out_dir,
+                          const std::function<void(const pipeline::Pipeline&)>& on_cycle) {
   if (!(config.control_period > 0.0 && config.control_period <= 10.0))
     throw std::invalid_argument("replay: control_period must be in (0, 10] s");
   if (!config.goal.empty() && config.goal.size() != 3) throw std::invalid_argument("replay: goal must be [x, y, yaw]");
@@ -126,6 +127,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
       tw.angular = {0.0, 0.0, cmd.wz};
       out.write(cmd_channel, ns, ns, formats::ros2::encode(tw));
       topics.write(pipe, ts + *epoch);
+      if (on_cycle) on_cycle(pipe);
       diagnostics << nlohmann::json{{"t", ts},
                                     {"robot", {d.robot.x(), d.robot.y(), d.robot.yaw}},
                                     {"command", {d.command.vx, d.command.vy, d.command.wz}},
@@ -160,10 +162,14 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
     if (s.first_error.empty()) s.first_error = why;
   };
 
+  std::size_t replaced_messages = 0;
   auto on_message = [&](const formats::McapMessageView& m) {
-    // Every message is kept in the output as it was.
+    // Every message is kept in the output as it was, but for the topics the replay writes
+    // itself (a bag that is a run.mcap of ours has them): those are the replay's now.
     auto it = copied_channel.find(m.channel.id);
-    if (it == copied_channel.end()) {
+    if (m.channel.topic == "/cmd_vel" || topics.writes(m.channel.topic)) {
+      ++replaced_messages;
+    } else if (it == copied_channel.end()) {
       std::uint16_t schema_id = 0;
       if (m.schema) {
         auto s = copied_schema.find(m.schema->id);
@@ -173,7 +179,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
       }
       it = copied_channel.emplace(m.channel.id, out.add_channel(schema_id, m.channel.topic, m.channel.message_encoding)).first;
     }
-    out.write(it->second, m.log_time, m.publish_time, m.data);
+    if (it != copied_channel.end()) out.write(it->second, m.log_time, m.publish_time, m.data);
 
     const std::string& topic = m.channel.topic;
     StreamCount* stream = topic == lidar_topic ? &lidar : topic == imu_topic ? &imu
@@ -246,6 +252,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
                             {"imu", imu.json()},
                             {"odometry", odometry.json()},
                             {"dropped_points", dropped_points},
+                            {"replaced_messages", replaced_messages},
                             {"cycles", cycles},
                             {"stopped_cycles", stopped_cycles},
                             {"perception", config.pipeline.perception},

@@ -13,16 +13,19 @@
 // Writes DIR/summary.json (topics, per-stream message counts with how many were dropped and
 // why, cycles, safety stops, behaviour transitions), DIR/diagnostics.jsonl (one line per
 // cycle) and DIR/run.mcap (the inputs as they were, plus /cmd_vel as geometry_msgs/Twist and
-// the Pipeline's topics of pipeline/mcap_topics.hpp). A message that does not decode is
+// the Pipeline's topics of pipeline/mcap_topics.hpp, which replace the bag's own on those
+// topics: summary.json counts them, `replaced_messages`). A message that does not decode is
 // dropped and counted; a bag that is not MCAP, or is truncated, gives a clear error (a
 // truncated one after replaying what it held).
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/pipeline.hpp"
 #include "pipeline/pipeline_config.hpp"
 
 namespace stepaside::ros2 {
@@ -60,7 +63,9 @@ inline constexpr double kCycleStampTolerance = 1e-4;  // s
 
 /// Replays `bag` into `out_dir`; returns the summary. Throws formats::FormatError for a file
 /// that cannot be read at all, std::invalid_argument for topics that cannot be resolved.
+/// `on_cycle`, when given, is called after every Pipeline cycle (e.g. to build a report).
 nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& config,
-                          const std::filesystem::path& out_dir);
+                          const std::filesystem::path& out_dir,
+                          const std::function<void(const pipeline::Pipeline&)>& on_cycle = {});
 
 }  // namespace stepaside::ros2

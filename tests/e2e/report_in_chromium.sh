@@ -6,7 +6,8 @@
 #   - stationary_single with the proactive pipeline: a person walks at the standing robot, so
 #     the tracks, the potential field, the candidates, x* and the band must all be drawn;
 #   - the same in full perception (LiDAR and IMU only): the points the pipeline's free-space
-#     test marked dynamic must be drawn too.
+#     test marked dynamic must be drawn too;
+#   - that run's run.mcap through `stepaside replay`: the same layers without ground truth.
 # usage: report_in_chromium.sh STEPASIDE_BINARY SOURCE_DIR WORK_DIR
 set -euo pipefail
 bin=$1 src=$2 work=$3
@@ -17,12 +18,9 @@ if [[ -z "$browser" ]]; then
 fi
 rm -rf "$work" && mkdir -p "$work"
 
-# check NAME SCENARIO SELFTEST_HASH [sim options...]
-check() {
-  local name=$1 scenario=$2 hash=$3
-  shift 3
-  "$bin" sim "$src/scenarios/$scenario" --out "$work/$name" --no-mcap --quiet "$@" >"$work/$name.log"
-  local report="$work/$name/report.html"
+# open_report NAME REPORT SELFTEST_HASH: the page's self-test result in headless Chromium.
+open_report() {
+  local name=$1 report=$2 hash=$3
   [[ -s "$report" ]] || { echo "$name: no report written" >&2; return 1; }
   # No network, a throwaway profile, and the flags that keep Chromium from phoning home.
   local dom
@@ -36,8 +34,21 @@ check() {
   [[ "$result" == "SELFTEST PASS"* ]]
 }
 
-check demo demo.yaml "#selftest" --duration 6
+# check NAME SCENARIO SELFTEST_HASH [sim options...]
+check() {
+  local name=$1 scenario=$2 hash=$3
+  shift 3
+  "$bin" sim "$src/scenarios/$scenario" --out "$work/$name" --quiet "$@" >"$work/$name.log"
+  open_report "$name" "$work/$name/report.html" "$hash"
+}
+
+check demo demo.yaml "#selftest" --duration 6 --no-mcap
 check proactive stationary_single.yaml "#selftest=lidar,tracks,ellipses,field,candidates,avoidance,band" \
-  --controller proactive --duration 8
+  --controller proactive --duration 8 --no-mcap
 check proactive-full stationary_single.yaml "#selftest=lidar,dynamic,tracks,avoidance" \
   --controller proactive --perception full --duration 8
+# The last run's run.mcap replayed as a bag: the report of a run without ground truth shows the
+# Pipeline's own points, tracks and avoidance.
+"$bin" replay "$work/proactive-full/run.mcap" --perception full --accel-in-g false --out "$work/replay" \
+  >"$work/replay.log" 2>&1 || { cat "$work/replay.log" >&2; exit 1; }
+open_report replay "$work/replay/report.html" "#selftest=lidar,dynamic,tracks,avoidance"

@@ -25,3 +25,4 @@ node "$here/compare_replay.mjs" "$work/sim/report.html" "$work/replay/diagnostic
 # The replay's own run.mcap: the bag's messages as they were, /cmd_vel and the Pipeline's topics.
 node "$here/validate_mcap.mjs" "$work/replay/run.mcap" \
   --topics /cmd_vel,/stepaside/tracks,/stepaside/avoidance,/stepaside/plan,/stepaside/dynamic_points,/stepaside/state
+[[ -s "$work/replay/report.html" ]] || { echo "replay wrote no report.html" >&2; exit 1; }
