@@ -162,7 +162,8 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
     nlohmann::json j{{"id", p.id},
                      {"arrived", p.arrived},
                      {"arrival_time_s", number_or_null(p.arrival_time)},
-                     {"path_length_m", p.path_length}};
+                     {"path_length_m", p.path_length},
+                     {"entry_delay_s", p.entry_delay}};
     if (i < cf.final_states.size()) {
       const auto& c = cf.final_states[i];
       j["counterfactual_arrival_time_s"] = number_or_null(c.arrival_time);

@@ -233,7 +233,7 @@ void Crowd::place_replay(std::size_t i, Time t) {
   const Time first = samples.front().first, last = samples.back().first;
   p.present = t >= first && t <= last;
   p.arrived = t >= last;
-  p.arrival_time = p.arrived ? last : std::numeric_limits<double>::quiet_NaN();
+  p.arrival_time = p.arrived ? last + p.entry_delay : std::numeric_limits<double>::quiet_NaN();
   if (samples.size() == 1) {
     p.position = samples.front().second;
     p.velocity.setZero();
@@ -283,7 +283,13 @@ void Crowd::step(Time t, double dt, const RobotDisc* robot) {
         place_scripted(i, t + dt);
         break;
       case HumanSpec::Model::kReplay:
-        place_replay(i, t + dt);
+        place_replay(i, t + dt - p.entry_delay);
+        if (!was_present && p.present && robot != nullptr &&
+            (p.position - robot->position).norm() < p.radius + robot->radius + config_.replay_entry_clearance) {
+          p.entry_delay += dt;  // waits at the entry, not yet in the scene
+          p.present = false;
+          p.velocity.setZero();
+        }
         break;
     }
     if (!was_present) continue;  // appearing is not walking

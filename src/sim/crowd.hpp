@@ -47,6 +47,12 @@ struct SocialForceConfig {
   /// offset from the straight line is typically 0.08 m (0.2 m at worst in 200 seeds).
   double direction_noise = 0.03;
   double direction_noise_time = 1.0;  ///< s, correlation time of that wander
+  /// m. A replayed person follows their recorded path and reacts to nothing, but does not step
+  /// into the scene onto the robot: where their discs would be closer than this at the
+  /// recorded entry, the person waits there (their whole path later by the wait) until the
+  /// robot is clear, as someone leaving a doorway would. Without it a recording's entries
+  /// (a shop door on a sidewalk) put people inside the robot with no time to react.
+  double replay_entry_clearance = 0.5;
 
   template <class V>
   void visit(V& v) {
@@ -67,6 +73,8 @@ struct SocialForceConfig {
     v("direction_noise", direction_noise,
       "standard deviation of the random wander of the desired direction, rad");
     v("direction_noise_time", direction_noise_time, "correlation time of that wander, s");
+    v("replay_entry_clearance", replay_entry_clearance,
+      "a replayed person steps into the scene only with this gap between their disc and the robot's, else waits, m");
   }
 };
 
@@ -97,6 +105,7 @@ struct PersonState {
   double radius = 0.25;
   bool present = false;  ///< in the scene now (not yet started counts as present, standing)
   bool arrived = false;  ///< reached the goal (or the replay ended)
+  double entry_delay = 0.0;  ///< s a replayed person waited to step in clear of the robot
   Time arrival_time = std::numeric_limits<double>::quiet_NaN();
   double path_length = 0.0;  ///< m walked so far
 };
@@ -118,7 +127,7 @@ class Crowd {
         const SocialForceConfig& config, std::uint64_t seed);
 
   /// Advances every person from t to t + dt. `robot` is null when the robot is absent
-  /// (the counterfactual run) or invisible to people. A social-force walker starts walking at
+  /// (the counterfactual run) or invisible to people; a replayed person then enters on time. A social-force walker starts walking at
   /// the first step with t >= start_time.
   void step(Time t, double dt, const RobotDisc* robot);
 

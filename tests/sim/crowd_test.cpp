@@ -332,6 +332,42 @@ TEST(CrowdReplay, InterpolatesSamplesWithinItsPresenceWindow) {
   EXPECT_NEAR(crowd.people()[0].path_length, 4.0, 1e-12);
 }
 
+TEST(CrowdReplay, APersonWaitsAtTheirEntryUntilTheRobotIsClearOfIt) {
+  // Enters at t = 1 s at the origin, walks 1 m/s along +x; another enters far away.
+  HumanSpec near, far;
+  near.model = far.model = HumanSpec::Model::kReplay;
+  near.id = 1;
+  far.id = 2;
+  near.samples = {{1.0, {0, 0}}, {3.0, {2, 0}}};
+  far.samples = {{1.0, {10, 0}}, {3.0, {12, 0}}};
+  const double dt = 0.01;
+  auto run = [&](bool with_robot) {
+    Crowd crowd({near, far}, nullptr, {}, 1);
+    RobotDisc robot;  // stands on the entry until t = 2 s, then is 5 m away
+    for (int k = 0; k < 500; ++k) {
+      const double t = k * dt;
+      robot.position = t < 2.0 ? Eigen::Vector2d(0.3, 0.0) : Eigen::Vector2d(0.0, 5.0);
+      crowd.step(t, dt, with_robot ? &robot : nullptr);
+      const PersonState& p = crowd.people()[0];
+      if (with_robot && t + dt < 2.0 - 1e-9) {
+        EXPECT_FALSE(p.present) << "t " << t + dt;
+      }
+      if (with_robot && p.present) {
+        EXPECT_GE((p.position - robot.position).norm(), p.radius + robot.radius + 0.5 - 1e-9) << "t " << t + dt;
+      }
+    }
+    return crowd.people();
+  };
+  const auto with = run(true), without = run(false);
+  EXPECT_NEAR(with[0].entry_delay, 1.0, dt + 1e-9);  // entered once the robot had gone at 2 s
+  EXPECT_NEAR(with[0].arrival_time, 4.0, dt + 1e-9);  // the whole path later by the wait
+  EXPECT_NEAR(with[0].path_length, 2.0, 1.0 * dt + 1e-9);  // the step it appears in is not walked
+  EXPECT_DOUBLE_EQ(with[1].entry_delay, 0.0);  // far from the robot: on time
+  EXPECT_DOUBLE_EQ(with[1].arrival_time, 3.0);
+  EXPECT_DOUBLE_EQ(without[0].entry_delay, 0.0);  // no robot (the counterfactual): on time
+  EXPECT_DOUBLE_EQ(without[0].arrival_time, 3.0);
+}
+
 TEST(CrowdGait, PhaseStrideAndHeadingFollowTheWalk) {
   HumanSpec h = walker(1, {0, 0}, {{0, 2.8}}, HumanSpec::Model::kScripted);
   h.remain_at_goal = true;
