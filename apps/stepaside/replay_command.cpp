@@ -67,7 +67,8 @@ void run_replay(const ReplayArgs& args) {
 
 void add_replay_command(CLI::App& app) {
   auto args = std::make_shared<ReplayArgs>();
-  CLI::App* cmd = app.add_subcommand("replay", "Run the Pipeline offline on a ROS 2 bag (MCAP); write the report and a new MCAP");
+  CLI::App* cmd = app.add_subcommand("replay", "Run the Pipeline offline on a ROS 2 bag (MCAP); write report.html, summary.json, "
+                                     "diagnostics.jsonl and a new run.mcap with the Pipeline's topics");
   cmd->add_option("bag", args->bag, "The bag (.mcap: CustomMsg or PointCloud2, Imu, optionally Odometry)")
       ->required()
       ->check(CLI::ExistingFile);

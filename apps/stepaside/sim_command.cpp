@@ -148,7 +148,8 @@ void add_sim_command(CLI::App& app) {
   sim->add_flag("-q,--quiet", args->quiet, "No progress bar");
   sim->add_flag("--dds", args->dds,
                 "Publish the LiDAR and IMU on ROS 2 topics over DDS and take /cmd_vel as the controller "
-                "(run `stepaside node` or any ROS 2 controller beside it; docs/ros2.md). Writes summary.json only");
+                "(run `stepaside node` or any ROS 2 controller beside it; docs/ros2.md). The report and "
+                "run.mcap then hold the truth and the LiDAR, not the controller's layers");
   auto& d = args->dds_config;
   sim->add_option("--lidar-format", d.lidar_format, "With --dds: pointcloud2 (per-point time) or livox_custom")
       ->check(CLI::IsMember({"pointcloud2", "livox_custom"}))
