@@ -10,7 +10,6 @@
 #include <optional>
 #include <stdexcept>
 
-
 namespace stepaside::eval {
 
 extern const char* const kRunReportTemplate;  // run_report.html, embedded at build time

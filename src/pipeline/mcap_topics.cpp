@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -39,7 +40,7 @@ Pose3 flat(const Eigen::Vector2d& p, double z, double yaw = 0.0) {
 // Low Q dark blue, high Q yellow (viridis-like ends), for a score in [0, 1].
 fg::Color score_color(double s) {
   s = std::clamp(s, 0.0, 1.0);
-  return {0.27 + 0.72 * s, 0.0 + 0.9 * s, 0.33 - 0.2 * s, 0.9};
+  return {0.27 + 0.72 * s, 0.9 * s, 0.33 - 0.2 * s, 0.9};
 }
 
 // The 95 % ellipse of a position covariance as a flat cylinder: axes along its eigenvectors.
@@ -56,7 +57,7 @@ std::optional<fg::CylinderPrimitive> ellipse(const perception::PositionPredictio
 }
 
 fg::SceneUpdate tracks_scene(const CycleDiagnostics& d, double stamp, const std::string& frame,
-                        const McapTopicsConfig& config) {
+                             const McapTopicsConfig& config) {
   fg::SceneUpdate u;
   u.deletions.push_back({stamp, fg::SceneEntityDeletion::kAll, ""});
   for (const auto& tr : d.tracks) {
@@ -93,7 +94,7 @@ fg::SceneUpdate tracks_scene(const CycleDiagnostics& d, double stamp, const std:
 }
 
 fg::SceneUpdate avoidance_scene(const CycleDiagnostics& d, double stamp, const std::string& frame,
-                        const McapTopicsConfig& config) {
+                                const McapTopicsConfig& config) {
   fg::SceneUpdate u;
   u.deletions.push_back({stamp, fg::SceneEntityDeletion::kAll, ""});
   if (!d.avoidance) return u;
