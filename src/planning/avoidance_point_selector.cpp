@@ -27,8 +27,10 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
   if (!non_negative(c.sample_radius) || c.sample_radius == 0.0)
     throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
-      !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance))
-    throw std::invalid_argument("avoidance point: weights, safety_saturation and fallback_distance must be >= 0");
+      !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) ||
+      !(c.people_potential_saturation >= 0.0))
+    throw std::invalid_argument(
+        "avoidance point: weights, safety_saturation, people_potential_saturation and fallback_distance must be >= 0");
 }
 
 AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, const PotentialField& field,
@@ -38,7 +40,13 @@ AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, co
   c.position = x;
   c.safety = std::min(costmap.people_field().distance(x), config_.safety_saturation);
   c.distance = path_length;
-  c.potential = field.value(x);
+  // The people's U_rep grows as 1/d^2 towards the infeasible band. Uncapped, it was the whole
+  // of Q next to a person's path: by a corridor wall, x* jumped metres along the wall for a few
+  // centimetres more distance from a predicted path (one angled by the person's swerve, or the
+  // tip of their swept footprint), and the robot backed away in front of the people. Close to
+  // people, S and feasibility already say how close; U keeps the goal's pull and the walls.
+  c.potential = field.attractive(x) + field.repulsive_static(costmap.static_field().distance(x)) +
+                std::min(field.repulsive(costmap.people_field().distance(x)), config_.people_potential_saturation);
   c.hysteresis = request.previous_point ? (x - *request.previous_point).norm() : 0.0;
   c.score = config_.w_safe * c.safety - config_.w_dist * c.distance - config_.w_pot * c.potential -
             config_.w_hyst * c.hysteresis;  // equation 8

@@ -56,6 +56,8 @@ struct AvoidancePointConfig {
   double w_pot = 0.5;               ///< per unit of U
   double w_hyst = 0.2;              ///< per m from the previous point
   double safety_saturation = 1.5;   ///< m, S = min(d(x), this)
+  /// The people's part of U in Q is capped at this (see score()).
+  double people_potential_saturation = 2.0;
   double fallback_distance = 1.0;   ///< m, how far a fallback retreats
   int seed = 1;
 
@@ -70,6 +72,8 @@ struct AvoidancePointConfig {
     v("w_pot", w_pot, "weight of the potential U in Q (equation 8)");
     v("w_hyst", w_hyst, "weight of the jump H from the previous avoidance point in Q (equation 8), 1/m");
     v("safety_saturation", safety_saturation, "S is d(x) capped at this, m");
+    v("people_potential_saturation", people_potential_saturation,
+      "the people's repulsion U_rep counts in Q (equation 8) up to this value");
     v("fallback_distance", fallback_distance, "how far the fallback retreats when nothing is feasible, m");
     v("seed", seed, "seed of the sampler (each call starts from it)");
   }
@@ -80,7 +84,7 @@ struct AvoidanceCandidate {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   double safety = 0.0;      ///< S, m
   double distance = 0.0;    ///< D, m
-  double potential = 0.0;   ///< U
+  double potential = 0.0;   ///< U as Q counts it: U_att + U_rep(static) + min(U_rep(people), saturation)
   double hysteresis = 0.0;  ///< H, m
   double score = 0.0;       ///< Q
   int parent = -1;          ///< RRT tree: index of the parent candidate (-1: the robot)

@@ -104,36 +104,49 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   if (anchored && (goal_of(1, 1.0) - anchor).squaredNorm() < (goal_of(0, 1.0) - anchor).squaredNorm())
     first = 1;
   const auto rule_of = [](int variant) { return variant == 0 ? GoalRule::kBeside : GoalRule::kMirrorSide; };
-  // The full side steps.
-  for (const int variant : {first, 1 - first})
-    if (const Eigen::Vector2d goal = goal_of(variant, 1.0); reachable(goal)) return {goal, rule_of(variant)};
-  // The longest reachable shortened side step on either side, if it clears every path line by
-  // min_side_clearance; the first side if it has one, else the other. Without a previous goal
-  // the side with the wider gap wins (the robot's own side on a tie).
+  // The longest reachable shortened side step on one side, if it clears every path line by
+  // min_side_clearance, with that gap.
   const auto least_gap = [&](const Eigen::Vector2d& x) {
     double gap = std::numeric_limits<double>::infinity();
     for (const PathLine& line : lines) gap = std::min(gap, line.gap(x));
     return gap;
   };
-  constexpr int kScaleSteps = 40;
-  std::optional<Eigen::Vector2d> best;
-  double best_gap = config.min_side_clearance;
-  for (const int variant : {first, 1 - first}) {
-    if (best && anchored) break;  // the previous side has room: it stays
+  struct Shortened {
+    Eigen::Vector2d goal;
+    double gap;
+  };
+  const auto shortened = [&](int variant) -> std::optional<Shortened> {
+    constexpr int kScaleSteps = 40;
     // On its own side (variant 0) the robot may also keep its lateral place or give some back
     // (scale <= 0) when it already stands further out than the wall's barrier allows a goal.
     const int lowest = variant == 0 ? -kScaleSteps / 2 : 1;
     for (int k = kScaleSteps - 1; k >= lowest; --k) {
       const Eigen::Vector2d goal = goal_of(variant, static_cast<double>(k) / kScaleSteps);
       const double gap = least_gap(goal);
-      if (gap < best_gap) break;  // shorter steps on this side only come closer to the paths
-      if (reachable(goal)) {
-        if (!best || gap > best_gap) best = goal, best_gap = gap;
-        break;
-      }
+      if (gap < config.min_side_clearance) break;  // shorter steps on this side only come closer to the paths
+      if (reachable(goal)) return Shortened{goal, gap};
     }
+    return std::nullopt;
+  };
+  if (anchored) {
+    // One encounter, one side: the previous goal's side, full and then shortened, before the
+    // other side. Trying both full steps first flipped the side whenever the robot stood near
+    // a person's path line, where the full step on its side was reachable one cycle and not the
+    // next (the way out of the swept footprint just within max_escape), and the robot dithered
+    // between the two sides instead of stepping out.
+    for (const int variant : {first, 1 - first}) {
+      if (const Eigen::Vector2d goal = goal_of(variant, 1.0); reachable(goal)) return {goal, rule_of(variant)};
+      if (const std::optional<Shortened> step = shortened(variant)) return {step->goal, GoalRule::kSideAsRoomAllows};
+    }
+  } else {
+    for (const int variant : {first, 1 - first})
+      if (const Eigen::Vector2d goal = goal_of(variant, 1.0); reachable(goal)) return {goal, rule_of(variant)};
+    // Neither full step: the side with the wider gap wins (the robot's own side on a tie).
+    std::optional<Shortened> best = shortened(first);
+    if (const std::optional<Shortened> other = shortened(1 - first); other && (!best || other->gap > best->gap))
+      best = other;
+    if (best) return {best->goal, GoalRule::kSideAsRoomAllows};
   }
-  if (best) return {*best, GoalRule::kSideAsRoomAllows};
   if (const Eigen::Vector2d goal = goal_of(2, 1.0); reachable(goal)) return {goal, GoalRule::kRetreat};
   return {robot, GoalRule::kUnreachable};
 }

@@ -120,6 +120,26 @@ TEST(AvoidanceScene, InTheCorridorTheRobotStandsByTheWallRatherThanBackingAway) 
   }
 }
 
+TEST(AvoidanceScene, ByTheCorridorWallTheRobotHoldsItsPlaceAsAPersonSwervesAway) {
+  // The robot already stands by the wall of the 2.2 m corridor; the person coming along the
+  // centre line swerves a little away from it (0.1 m/s), so their swept footprint angles away
+  // down the corridor. Uncapped, the people's 1/d^2 repulsion was the whole of Q here and x*
+  // went metres back along the wall for centimetres more distance; capped, it stays near.
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);
+  test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
+  scene.robot = {0.0, 0.73};
+  scene.people = {{1, {4.0, 0.0}, {-1.3, -0.1}}};
+  const AvoidanceChoice held = scene.run();
+  expect_reachable(scene, held);
+  EXPECT_LT(std::abs(held.point.x()), 0.8) << held.message;
+  EXPECT_GT(held.point.y(), 0.6) << held.message;
+
+  scene.config.people_potential_saturation = std::numeric_limits<double>::infinity();
+  const AvoidanceChoice uncapped = scene.run();
+  EXPECT_LT(uncapped.point.x(), -1.5) << "the test no longer shows the jump: " << uncapped.message;
+}
+
 TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   // A 0.5 m closet: no cell is far enough from the walls for the Go1 (0.28 m).
   Scene scene;

@@ -181,6 +181,22 @@ TEST_F(GoalRuleTest, ARobotAlreadyByTheWallStaysThereInsteadOfRetreating) {
   EXPECT_GT(field_.goal().position.y(), -0.81);
 }
 
+TEST_F(GoalRuleTest, AnEncounterKeepsItsSideWhenOnlyAShorterStepFitsThere) {
+  // The previous goal was on the robot's left; a full step there is no longer reachable (here:
+  // nothing beyond y = 1.2 is), a shorter one is, and the full step right is. The side stays.
+  const std::vector<PredictedPerson> people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const auto reachable = [](const Eigen::Vector2d& x) { return x.y() < 1.2; };
+  const AvoidanceGoal left{{-0.5, 1.5}, GoalRule::kMirrorSide};
+  const AvoidanceGoal kept = place_avoidance_goal({0.0, 0.0}, people, {}, reachable, left);
+  EXPECT_EQ(kept.rule, GoalRule::kSideAsRoomAllows) << to_string(kept.rule);
+  EXPECT_GT(kept.position.y(), 0.6);
+  EXPECT_LT(kept.position.y(), 1.2);
+  // A new encounter (no previous goal) takes the full step right instead.
+  const AvoidanceGoal fresh = place_avoidance_goal({0.0, 0.0}, people, {}, reachable, std::nullopt);
+  EXPECT_EQ(fresh.rule, GoalRule::kBeside);
+  EXPECT_NEAR(fresh.position.y(), -1.5, 1e-9);
+}
+
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
   const AvoidanceGoal away = place({{1, {0.5, 0.0}, {0.0, 0.0}}});
   EXPECT_EQ(away.rule, GoalRule::kBeside);
