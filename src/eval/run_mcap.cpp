@@ -96,7 +96,7 @@ RunMcapWriter::RunMcapWriter(const std::filesystem::path& path, RunMcapConfig co
 }
 
 void RunMcapWriter::write(std::uint16_t channel, double t, const std::string& data) {
-  const auto ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
+  const std::uint64_t ns = formats::mcap_time_ns(t);
   writer_.write(channel, ns, ns, data);
 }
 
@@ -138,7 +138,7 @@ void RunMcapWriter::add(const sim::Simulator& sim, const sim::SensorData& data, 
       continue;
     }
     const ros2::PointCloud2Cdr cloud(f, config_.lidar_frame);
-    const auto ns = static_cast<std::uint64_t>(std::llround(f.stamp * 1e9));
+    const std::uint64_t ns = formats::mcap_time_ns(f.stamp);
     writer_.write(ch_.lidar, ns, ns, cloud.size(), [&](char* out) { cloud.write_to(out); });
     write(ch_.points, f.stamp, fg::to_json(coloured_points(f, config_.lidar_frame, config_.static_point_stride)));
   }

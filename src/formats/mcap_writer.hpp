@@ -14,6 +14,7 @@
 // streaming reader has them before the first message that uses them.
 
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -30,6 +31,10 @@
 #include "formats/mcap_records.hpp"
 
 namespace stepaside::formats {
+
+/// A time in seconds as an MCAP log or publish time: nanoseconds, rounded. The caller keeps
+/// `seconds` a valid time (finite, >= 0; ROS 2 stamps end before 2^31 s).
+inline std::uint64_t mcap_time_ns(double seconds) { return static_cast<std::uint64_t>(std::llround(seconds * 1e9)); }
 
 struct McapWriterConfig {
   std::string compression = "zstd";

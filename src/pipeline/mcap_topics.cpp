@@ -242,7 +242,7 @@ bool McapTopics::writes(std::string_view topic) {
 }
 
 void McapTopics::write_json(std::uint16_t channel, double stamp, const std::string& json) {
-  const auto ns = static_cast<std::uint64_t>(std::llround(stamp * 1e9));
+  const std::uint64_t ns = formats::mcap_time_ns(stamp);
   writer_.write(channel, ns, ns, json);
 }
 
@@ -260,7 +260,7 @@ void McapTopics::write(const Pipeline& pipeline, double stamp) {
     write_json(field_, stamp, fg::to_json(g));
   }
   write_json(dynamic_points_, stamp, fg::to_json(dynamic_cloud(pipeline, stamp, frame_)));
-  const auto ns = static_cast<std::uint64_t>(std::llround(stamp * 1e9));
+  const std::uint64_t ns = formats::mcap_time_ns(stamp);
   writer_.write(state_, ns, ns, formats::ros2::encode(formats::ros2::String{state_text(d.state, d.stop_reason)}));
 }
 

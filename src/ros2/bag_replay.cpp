@@ -29,6 +29,7 @@ constexpr double kStandardGravity = 9.80665;
 constexpr double kMaxStampJump = 3600.0;  // s past the replay's clock: a stamp beyond is unusable
 constexpr std::string_view kPointCloud2 = "sensor_msgs/msg/PointCloud2", kImu = "sensor_msgs/msg/Imu",
                            kOdometry = "nav_msgs/msg/Odometry";
+constexpr std::string_view kCmdVelTopic = "/cmd_vel";  // the replay's commands (a bag's own are replaced)
 
 struct StreamCount {
   std::size_t messages = 0, used = 0, dropped = 0;
@@ -109,7 +110,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
   std::map<std::uint16_t, std::uint16_t> copied_channel;  // input channel -> output channel
   std::map<std::uint16_t, std::uint16_t> copied_schema;
   const auto twist = formats::ros2::twist_schema();
-  const std::uint16_t cmd_channel = out.add_channel(out.add_schema(twist.name, "ros2msg", twist.text), "/cmd_vel", "cdr");
+  const std::uint16_t cmd_channel = out.add_channel(out.add_schema(twist.name, "ros2msg", twist.text), kCmdVelTopic, "cdr");
   pipeline::McapTopics topics(out, config.map_frame);
 
   // Every cycle due before a message stamped t, i.e. at most t - kCycleStampTolerance.
@@ -121,7 +122,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
       const auto& d = pipe.diagnostics();
       ++cycles;
       if (!d.stop_reason.empty()) ++stopped_cycles;
-      const auto ns = static_cast<std::uint64_t>(std::llround((ts + *epoch) * 1e9));
+      const std::uint64_t ns = formats::mcap_time_ns(ts + *epoch);
       formats::ros2::Twist tw;
       tw.linear = {cmd.vx, cmd.vy, 0.0};
       tw.angular = {0.0, 0.0, cmd.wz};
@@ -167,7 +168,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
     // Every message is kept in the output as it was, but for the topics the replay writes
     // itself (a bag that is a run.mcap of ours has them): those are the replay's now.
     auto it = copied_channel.find(m.channel.id);
-    if (m.channel.topic == "/cmd_vel" || topics.writes(m.channel.topic)) {
+    if (m.channel.topic == kCmdVelTopic || topics.writes(m.channel.topic)) {
       ++replaced_messages;
     } else if (it == copied_channel.end()) {
       std::uint16_t schema_id = 0;
