@@ -15,6 +15,25 @@ int log2_exact(int n) {
 
 }  // namespace
 
+// Moves the base to kStampHorizon frames before `frame`: stamps of the last kStampHorizon
+// frames keep their frame, older ones become the oldest the new base can hold, which no rule
+// tells apart from their true frame (both more than the burn-in and the temporal buffer ago,
+// neither "never" nor the current frame).
+void Block::rebase(std::int32_t frame) {
+  const std::int32_t base = frame - kStampHorizon;
+  auto moved = [this, base](FrameStamp s) -> FrameStamp {
+    if (s == kNoStamp) return kNoStamp;
+    const std::int32_t f = frame_of(s);
+    return f > base ? static_cast<FrameStamp>(f - base) : FrameStamp{1};
+  };
+  for (Voxel& v : voxels) {
+    v.last_update = moved(v.last_update);
+    v.last_occupied = moved(v.last_occupied);
+    v.last_hit = moved(v.last_hit);
+  }
+  stamp_base = base;
+}
+
 BlockGrid::BlockGrid(int voxels_per_side, double keep_radius_blocks) {
   if (voxels_per_side < 1 || (voxels_per_side & (voxels_per_side - 1)) != 0)
     throw std::invalid_argument("voxels_per_side must be a power of two");
@@ -43,6 +62,7 @@ Block& BlockGrid::get_or_allocate(const BlockIndex& b) {
   s->index = b;
   s->touched_frame = kNeverFrame;
   s->has_ever_free_candidates = false;
+  s->stamp_base = kNeverFrame;
   s->voxels.assign(std::size_t{1} << (3 * shift_), Voxel{});
   return *s;
 }

@@ -18,13 +18,32 @@
 
 namespace stepaside::perception {
 
+/// Frames further back than this are all alike to every rule that reads a voxel's stamps
+/// (EverFreeConfig's burn-in and temporal buffer are shorter), so a rebase may clamp them.
+inline constexpr std::int32_t kStampHorizon = 1 << 15;
+
 struct Block {
   BlockIndex index = BlockIndex::Zero();
   std::int32_t touched_frame = kNeverFrame;  ///< last frame in which a voxel of it changed
   /// Kept by EverFreeMap::update: whether a voxel of this block is observed, not ever-free and
   /// unoccupied for the burn-in period, i.e. may become ever-free in the current frame.
   bool has_ever_free_candidates = false;
+  /// Its voxels' stamps count frames from here. After prepare_stamps(frame) it lies at least
+  /// kStampHorizon frames before `frame`, and stays put until a frame 65535 past it.
+  std::int32_t stamp_base = kNeverFrame;
   std::vector<Voxel> voxels;                 ///< voxels_per_side^3, x-major
+
+  /// Must precede writing stamps of `frame` (frames never decrease): rebases when `frame` is
+  /// out of 16-bit reach. A block may sit untouched for any number of frames (the robot stands
+  /// still, the space is occluded); its stamps stay exact since they never wrap, only rebase.
+  void prepare_stamps(std::int32_t frame) {
+    if (static_cast<std::int64_t>(frame) - stamp_base > 0xFFFF) rebase(frame);
+  }
+  FrameStamp stamp(std::int32_t frame) const { return static_cast<FrameStamp>(frame - stamp_base); }
+  std::int32_t frame_of(FrameStamp s) const { return s == kNoStamp ? kNeverFrame : stamp_base + s; }
+
+ private:
+  void rebase(std::int32_t frame);
 };
 
 class BlockGrid {

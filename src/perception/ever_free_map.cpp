@@ -15,8 +15,11 @@ namespace {
 const EverFreeConfig& checked(const EverFreeConfig& c) {
   if (c.counter_to_reset < 1 || c.counter_to_reset > 65535)
     throw std::invalid_argument("ever_free.counter_to_reset must be in [1, 65535]");
-  if (c.temporal_buffer < 0) throw std::invalid_argument("ever_free.temporal_buffer must be >= 0");
-  if (c.burn_in_period < 1) throw std::invalid_argument("ever_free.burn_in_period must be >= 1");
+  // Both must lie within the horizon of the voxels' frame stamps (Block::prepare_stamps).
+  if (c.temporal_buffer < 0 || c.temporal_buffer >= kStampHorizon - 1)
+    throw std::invalid_argument("ever_free.temporal_buffer must be in [0, 32766]");
+  if (c.burn_in_period < 1 || c.burn_in_period >= kStampHorizon)
+    throw std::invalid_argument("ever_free.burn_in_period must be in [1, 32767]");
   return c;
 }
 
@@ -33,13 +36,15 @@ struct BlockNeighborhood {
         for (int z = -1; z <= 1; ++z)
           blocks[(x + 1) * 9 + (y + 1) * 3 + (z + 1)] = grid.find(b.index + BlockIndex(x, y, z));
   }
-  /// The voxel at local coordinates (x, y, z), each in [-1, side].
-  Voxel* at(int x, int y, int z) const {
+  /// Whether the voxel at local coordinates (x, y, z), each in [-1, side], is observed and
+  /// unoccupied since frame `free_since` or earlier.
+  bool long_free(int x, int y, int z, std::int32_t free_since) const {
     auto outer = [this](int c) { return c < 0 ? 0 : c >= side ? 2 : 1; };
-    Block* b = blocks[outer(x) * 9 + outer(y) * 3 + outer(z)];
-    if (b == nullptr) return nullptr;
+    const Block* b = blocks[outer(x) * 9 + outer(y) * 3 + outer(z)];
+    if (b == nullptr) return false;
     const int m = side - 1;
-    return &b->voxels[(((x & m) << shift | (y & m)) << shift) | (z & m)];
+    const Voxel& v = b->voxels[(((x & m) << shift | (y & m)) << shift) | (z & m)];
+    return v.weight > 0 && b->frame_of(v.last_occupied) <= free_since;
   }
 };
 
@@ -58,6 +63,7 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
   // Consecutive points of a scan mostly fall in one block: look it up only when it changes.
   BlockIndex cached_index(std::numeric_limits<int>::min(), 0, 0);
   Block* block = nullptr;
+  FrameStamp now = kNoStamp;  // `frame` as the current block stores it
   VoxelIndex last_voxel = VoxelIndex::Zero();
   std::int32_t last_index = -1;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -68,6 +74,10 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
     if (b != cached_index) {
       block = grid.find(b);
       cached_index = b;
+      if (block != nullptr) {
+        block->prepare_stamps(frame);
+        now = block->stamp(frame);
+      }
     }
     if (block == nullptr) continue;  // space never reached by a ray cannot be known free
     // Neighbouring points of a scan line often share a voxel: then no lookup at all.
@@ -81,7 +91,7 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
     if (inserted) {
       hits.voxels.push_back(vi);
       hits.ever_free.push_back(v->ever_free ? 1 : 0);
-      v->last_hit = frame;
+      v->last_hit = now;
     }
     hits.point_voxel[i] = index;
     last_voxel = vi;
@@ -103,24 +113,29 @@ void EverFreeMap::update(const std::vector<Block*>& blocks, std::int32_t frame) 
 // in between (unfree_with_neighbors marks the blocks it changes), so the answer holds.
 void EverFreeMap::count_occupancy(Block& block, std::int32_t frame) {
   const float threshold = static_cast<float>(config_.occupancy_threshold);
-  const std::int32_t free_since = frame - config_.burn_in_period;
+  block.prepare_stamps(frame);
+  // Stamps are compared as they are stored: every last_occupied is set (not kNoStamp) by the
+  // time it is compared, and the frames below lie within 16 bits of the base.
+  const FrameStamp now = block.stamp(frame);
+  const int free_since = now - config_.burn_in_period;
+  const int recent = now - config_.temporal_buffer;
   const int n = static_cast<int>(block.voxels.size());
   bool candidates = false;
   for (int i = 0; i < n; ++i) {
     Voxel& v = block.voxels[i];
-    if (v.weight <= 0.f) continue;
+    if (v.weight == 0) continue;
     // Burn-in counts from a voxel's first observation: space seen for the first time is not yet
     // known to be free (Dynablox starts every voxel as if free since frame 0, which would let
     // newly seen space skip the burn-in).
-    if (v.last_occupied == kNeverFrame) v.last_occupied = frame;
-    if (!(v.tsdf < threshold || v.last_hit == frame)) {
+    if (v.last_occupied == kNoStamp) v.last_occupied = now;
+    if (!(v.tsdf < threshold || v.last_hit == now)) {
       candidates = candidates || (!v.ever_free && v.last_occupied <= free_since);
       continue;
     }
-    v.occ_counter = v.last_occupied >= frame - config_.temporal_buffer
+    v.occ_counter = v.last_occupied >= recent
                         ? static_cast<std::uint16_t>(std::min<int>(v.occ_counter + 1, config_.counter_to_reset))
                         : std::uint16_t{1};
-    v.last_occupied = frame;
+    v.last_occupied = now;
     if (v.ever_free && v.occ_counter >= config_.counter_to_reset)
       to_unfree_.push_back(map_.blocks().voxel_of(block.index, i));
   }
@@ -144,18 +159,15 @@ void EverFreeMap::make_ever_free(Block& block, std::int32_t frame) {
   const BlockNeighborhood around(map_.blocks(), block);
   const int side = around.side;
   const std::int32_t free_since = frame - config_.burn_in_period;
-  auto long_free = [free_since](const Voxel* v) {
-    return v != nullptr && v->weight > 0.f && v->last_occupied <= free_since;
-  };
   int i = 0;
   for (int x = 0; x < side; ++x)
     for (int y = 0; y < side; ++y)
       for (int z = 0; z < side; ++z, ++i) {
         Voxel& v = block.voxels[i];
-        if (v.ever_free || !long_free(&v)) continue;
+        if (v.ever_free || !around.long_free(x, y, z, free_since)) continue;
         bool all = true;
         for (const VoxelIndex& d : neighbors_)
-          if (!long_free(around.at(x + d.x(), y + d.y(), z + d.z()))) {
+          if (!around.long_free(x + d.x(), y + d.y(), z + d.z(), free_since)) {
             all = false;  // an unknown or recently occupied neighbour vetoes
             break;
           }

@@ -15,7 +15,9 @@ const TsdfConfig& checked(const TsdfConfig& c) {
   if (!(c.truncation >= c.voxel_size)) throw std::invalid_argument("tsdf.truncation must be >= voxel_size");
   if (!(c.min_range >= 0.0 && c.max_range > c.min_range))
     throw std::invalid_argument("tsdf: need 0 <= min_range < max_range");
-  if (!(c.max_weight >= 1.0)) throw std::invalid_argument("tsdf.max_weight must be >= 1");
+  // A voxel counts its observations in 16 bits.
+  if (!(c.max_weight >= 1.0 && c.max_weight <= 65535.0))
+    throw std::invalid_argument("tsdf.max_weight must be in [1, 65535]");
   if (c.max_ray_collisions < 1) throw std::invalid_argument("tsdf.max_ray_collisions must be >= 1");
   if (c.end_subsampling < 0 || c.end_subsampling > 16)
     throw std::invalid_argument("tsdf.end_subsampling must be in [0, 16]");
@@ -33,6 +35,7 @@ TsdfMap::TsdfMap(const TsdfConfig& config)
       inv_voxel_size_(1.f / voxel_size_),
       truncation_(static_cast<float>(config.truncation)),
       max_weight_(static_cast<float>(config.max_weight)),
+      count_cap_(static_cast<std::uint16_t>(std::ceil(config.max_weight))),
       blocks_(config.voxels_per_side, config.keep_radius / (config.voxel_size * config.voxels_per_side)) {}
 
 void TsdfMap::integrate(const PosedCloud& cloud, std::int32_t frame) {
@@ -86,6 +89,7 @@ Block& TsdfMap::block_for(const BlockIndex& b, std::int32_t frame) {
   Block& block = found != nullptr ? *found : blocks_.get_or_allocate(b);
   if (block.touched_frame != frame) {
     block.touched_frame = frame;
+    block.prepare_stamps(frame);
     touched_.push_back(&block);
   }
   return block;
@@ -125,6 +129,7 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
   const int shift = 31 - __builtin_clz(static_cast<unsigned>(blocks_.voxels_per_side()));
   BlockIndex cached_index(std::numeric_limits<int>::min(), 0, 0);
   Block* block = nullptr;
+  FrameStamp now = kNoStamp;  // `frame` as the current block stores it
   int collisions = 0;
   // Distance along the ray of the current voxel's centre's foot, kept up to date as the walk
   // steps (one add per step instead of a dot product).
@@ -139,6 +144,7 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
     const BlockIndex b(idx[0] >> shift, idx[1] >> shift, idx[2] >> shift);
     if (b != cached_index) {
       block = &block_for(b, frame);
+      now = block->stamp(frame);
       cached_index = b;
     }
     Voxel& v = block->voxels[blocks_.local_index(VoxelIndex(idx[0], idx[1], idx[2]))];
@@ -146,14 +152,14 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
     // Projective signed distance: from the voxel centre's foot on the ray to the surface point.
     const float sdf = surface ? range - along : tau;
     if (sdf >= tau) {
-      if (v.last_update == frame) {
+      if (v.last_update == now) {
         if (++collisions >= config_.max_ray_collisions) return;
       } else {
         collisions = 0;
-        update(v, tau, frame);
+        update(v, tau, now);
       }
     } else if (sdf >= -tau) {
-      update(v, sdf, frame);  // within the band: equation 1 leaves the distance as it is
+      update(v, sdf, now);  // within the band: equation 1 leaves the distance as it is
     }  // else: more than tau behind the surface, unknown
 
     const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
@@ -165,11 +171,13 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
 }
 
 // Equation 2 with unit observation weight (Dynablox's use_const_weight), the weight capped so
-// that a long-static voxel can still follow a change.
-void TsdfMap::update(Voxel& v, float sdf, std::int32_t frame) const {
-  v.tsdf = (v.tsdf * v.weight + sdf) / (v.weight + 1.f);
-  v.weight = std::min(v.weight + 1.f, max_weight_);
-  v.last_update = frame;
+// that a long-static voxel can still follow a change. The voxel counts observations up to
+// ceil(max_weight); capped at max_weight that is the weight a float sum of ones would have.
+void TsdfMap::update(Voxel& v, float sdf, FrameStamp now) const {
+  const float weight = std::min(static_cast<float>(v.weight), max_weight_);
+  v.tsdf = (v.tsdf * weight + sdf) / (weight + 1.f);
+  if (v.weight < count_cap_) ++v.weight;
+  v.last_update = now;
 }
 
 }  // namespace stepaside::perception

@@ -20,7 +20,7 @@ struct TsdfConfig {
   int voxels_per_side = 8;         ///< block edge in voxels, a power of two
   double min_range = 0.5;          ///< m, closer points (the robot itself) are ignored
   double max_range = 20.0;         ///< m, farther points only carve free space up to here
-  double max_weight = 1000.0;      ///< cap on a voxel's weight (Dynablox's max_weight)
+  double max_weight = 1000.0;      ///< cap on a voxel's weight (Dynablox's max_weight), <= 65535
   int max_ray_collisions = 2;      ///< see visit()
   double keep_radius = 25.0;       ///< m, blocks farther from the sensor are dropped
   int end_subsampling = 1;         ///< see visit()
@@ -33,7 +33,8 @@ struct TsdfConfig {
     v("min_range", min_range, "points closer to the sensor are ignored, m");
     v("max_range", max_range,
       "points within it are integrated as surfaces; farther ones carve free space up to it, m");
-    v("max_weight", max_weight, "cap on a voxel's accumulated weight (each observation weighs 1)");
+    v("max_weight", max_weight,
+      "cap on a voxel's accumulated weight (each observation weighs 1), at most 65535");
     v("max_ray_collisions", max_ray_collisions,
       "a ray walking back to the sensor stops after this many consecutive voxels already carved "
       "free in the same frame (rays converge near the sensor; each voxel is carved once a frame)");
@@ -74,10 +75,11 @@ class TsdfMap {
   void cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float range,
                 bool surface, std::int32_t frame);
   Block& block_for(const BlockIndex& b, std::int32_t frame);
-  void update(Voxel& v, float sdf, std::int32_t frame) const;
+  void update(Voxel& v, float sdf, FrameStamp now) const;
 
   TsdfConfig config_;
   float voxel_size_, inv_voxel_size_, truncation_, max_weight_;
+  std::uint16_t count_cap_;  ///< ceil(max_weight): where a voxel's observation count stops
   BlockGrid blocks_;
   std::vector<Block*> touched_;
   VoxelKeyMap surface_ends_, clear_ends_;  ///< end cells of this frame's rays, by kind

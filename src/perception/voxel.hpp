@@ -17,16 +17,25 @@ using BlockIndex = Eigen::Vector3i;
 /// A frame number that no real frame has: "never" in the per-voxel frame fields.
 inline constexpr std::int32_t kNeverFrame = std::numeric_limits<std::int32_t>::min() / 2;
 
+/// A frame number as a voxel stores it: 16 bits relative to its block's `stamp_base`, 0 for
+/// never (Block::stamp, Block::frame_of). Full int32 frames made a Voxel 24 bytes; the ray
+/// walk's time is cache misses on first touching voxels, so a 16-byte voxel is a denser map.
+using FrameStamp = std::uint16_t;
+inline constexpr FrameStamp kNoStamp = 0;
+
 /// One voxel of the map: the TSDF (equations 1-2) and the free-space history of EverFreeMap.
 struct Voxel {
-  float tsdf = 0.f;    ///< truncated signed distance, m, in [-truncation, truncation]
-  float weight = 0.f;  ///< accumulated observation weight; 0 = never observed
-  std::int32_t last_update = kNeverFrame;    ///< last frame whose integration changed this voxel
-  std::int32_t last_occupied = kNeverFrame;  ///< last frame it was occupied (or first observed)
-  std::int32_t last_hit = kNeverFrame;       ///< last frame a point fell in it
-  std::uint16_t occ_counter = 0;             ///< consecutive occupied frames (temporal buffer)
-  bool ever_free = false;                    ///< free long enough that a point here means motion
+  float tsdf = 0.f;  ///< truncated signed distance, m, in [-truncation, truncation]
+  /// Observations (each weighs 1) counted up to ceil(max_weight); 0 = never observed.
+  /// Equation 2's weight is min(weight, max_weight).
+  std::uint16_t weight = 0;
+  FrameStamp last_update = kNoStamp;    ///< last frame whose integration changed this voxel
+  FrameStamp last_occupied = kNoStamp;  ///< last frame it was occupied (or first observed)
+  FrameStamp last_hit = kNoStamp;       ///< last frame a point fell in it
+  std::uint16_t occ_counter = 0;        ///< consecutive occupied frames (temporal buffer)
+  bool ever_free = false;               ///< free long enough that a point here means motion
 };
+static_assert(sizeof(Voxel) == 16);
 
 inline VoxelIndex voxel_index_of(const Eigen::Vector3f& p, float inv_voxel_size) {
   return {static_cast<int>(std::floor(p.x() * inv_voxel_size)),

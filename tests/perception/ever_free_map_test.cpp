@@ -18,16 +18,29 @@ class History {
   void observe_free(int lo, int hi) {
     for (int x = lo; x <= hi; ++x)
       for (int y = lo; y <= hi; ++y)
-        for (int z = lo; z <= hi; ++z) set({x, y, z}, 0.4f, 1.f);
+        for (int z = lo; z <= hi; ++z) set({x, y, z}, 0.4f, 1);
   }
-  void set(const VoxelIndex& v, float tsdf, float weight) {
+  /// The cube [0, 9]^3 observed free through frames 0-9: kCenter is ever-free from frame 5.
+  void free_through_frame_9() {
+    observe_free(0, 9);
+    for (int f = 0; f < 10; ++f) update(f);
+  }
+  void set(const VoxelIndex& v, float tsdf, std::uint16_t weight) {
     at(v).tsdf = tsdf;
     at(v).weight = weight;
   }
-  void hit(const VoxelIndex& v, int frame) { at(v).last_hit = frame; }
+  void hit(const VoxelIndex& v, int frame) {
+    Block& b = block(v);
+    b.prepare_stamps(frame);
+    at(v).last_hit = b.stamp(frame);
+  }
+  int last_hit(const VoxelIndex& v) { return block(v).frame_of(at(v).last_hit); }
   void update(int frame) { ever_free_.update(blocks_, frame); }
+  /// Updates only the block holding `v`: the others are not touched in that frame.
+  void update_block_of(const VoxelIndex& v, int frame) { ever_free_.update({&block(v)}, frame); }
   bool ever_free(const VoxelIndex& v) { return at(v).ever_free; }
   Voxel& at(const VoxelIndex& v) { return *map_.voxel(v); }
+  Block& block(const VoxelIndex& v) { return *map_.blocks().find(map_.blocks().block_of(v)); }
   TsdfMap& map() { return map_; }
   EverFreeMap& ever_free_map() { return ever_free_; }
 
@@ -67,7 +80,7 @@ TEST_P(NeighborVeto, OccupiedNeighborsInTheNeighborhoodVeto) {
   cfg.neighbor_connectivity = GetParam().connectivity;
   History h(cfg);
   h.observe_free(0, 9);
-  h.set(kCenter + GetParam().occupied, 0.1f, 1.f);  // a surface next to it (TSDF below 0.3)
+  h.set(kCenter + GetParam().occupied, 0.1f, 1);  // a surface next to it (TSDF below 0.3)
   for (int f = 0; f < 10; ++f) h.update(f);
   EXPECT_EQ(h.ever_free(kCenter), !GetParam().vetoed);
 }
@@ -81,10 +94,10 @@ INSTANTIATE_TEST_SUITE_P(Connectivity, NeighborVeto,
 TEST(EverFreeMap, UnknownNeighborVetoesUntilItHasBeenFreeForTheBurnIn) {
   History h({});
   h.observe_free(0, 9);
-  h.set({5, 5, 3}, 0.f, 0.f);  // never observed
+  h.set({5, 5, 3}, 0.f, 0);  // never observed
   for (int f = 0; f < 10; ++f) h.update(f);
   EXPECT_FALSE(h.ever_free(kCenter));
-  h.set({5, 5, 3}, 0.4f, 1.f);  // first seen (free) at frame 10: its burn-in starts then
+  h.set({5, 5, 3}, 0.4f, 1);  // first seen (free) at frame 10: its burn-in starts then
   for (int f = 10; f < 15; ++f) {
     h.update(f);
     EXPECT_FALSE(h.ever_free(kCenter)) << f;
@@ -97,7 +110,7 @@ TEST(EverFreeMap, NeighborAcrossABlockFaceCounts) {
   History h({});
   const VoxelIndex edge(7, 4, 4);  // its +x neighbours are in block (1, 0, 0)
   h.observe_free(3, 9);
-  h.set({8, 5, 5}, 0.1f, 1.f);
+  h.set({8, 5, 5}, 0.1f, 1);
   for (int f = 0; f < 10; ++f) h.update(f);
   EXPECT_FALSE(h.ever_free(edge));
   EXPECT_TRUE(h.ever_free({5, 4, 4}));
@@ -109,8 +122,7 @@ TEST(EverFreeMap, LongOccupancyUnfreesTheVoxelAndItsNeighbors) {
   EverFreeConfig cfg;
   cfg.counter_to_reset = 4;
   History h(cfg);
-  h.observe_free(0, 9);
-  for (int f = 0; f < 10; ++f) h.update(f);
+  h.free_through_frame_9();
   ASSERT_TRUE(h.ever_free(kCenter));
   for (int f = 10; f < 13; ++f) {
     h.hit(kCenter, f);
@@ -140,8 +152,7 @@ TEST(EverFreeMap, TemporalBufferBridgesShortGapsOnly) {
   cfg.counter_to_reset = 4;  // temporal buffer 2 frames
   for (const int every : {2, 3}) {
     History h(cfg);
-    h.observe_free(0, 9);
-    for (int f = 0; f < 10; ++f) h.update(f);
+    h.free_through_frame_9();
     for (int f = 10; f < 40; ++f) {
       if ((f - 10) % every == 0) h.hit(kCenter, f);
       h.update(f);
@@ -159,9 +170,8 @@ TEST(EverFreeMap, TsdfOccupancyCountsLikeHits) {
   EverFreeConfig cfg;
   cfg.counter_to_reset = 4;
   History h(cfg);
-  h.observe_free(0, 9);
-  for (int f = 0; f < 10; ++f) h.update(f);
-  h.set(kCenter, 0.2f, 5.f);  // a surface appeared and stays
+  h.free_through_frame_9();
+  h.set(kCenter, 0.2f, 5);  // a surface appeared and stays
   for (int f = 10; f < 14; ++f) h.update(f);
   EXPECT_FALSE(h.ever_free(kCenter));
 }
@@ -227,7 +237,7 @@ TEST(EverFreeMap, DetectionJudgesAFrameAgainstEarlierFramesOnly) {
 
   // Two points in the ever-free voxel, one in a free but not ever-free one, one in space never
   // reached by a ray, one too close to the sensor.
-  const std::vector<Eigen::Vector3f> pts = {centre, centre + Eigen::Vector3f(0.05f, 0.f, 0.f),
+  const std::vector<Eigen::Vector3f> pts = {centre, centre + Eigen::Vector3f(0.05f, 0.f, 0),
                                             voxel_center({0, 4, 4}, 0.2f), Eigen::Vector3f(9.f, 9.f, 9.f),
                                             Eigen::Vector3f(-2.8f, 0.9f, 0.9f)};
   hits = h.ever_free_map().detect(points_at(pts), 11);
@@ -237,7 +247,50 @@ TEST(EverFreeMap, DetectionJudgesAFrameAgainstEarlierFramesOnly) {
   EXPECT_EQ(hits.ever_free[static_cast<std::size_t>(hits.point_voxel[2])], 0);
   EXPECT_EQ(hits.point_voxel[3], -1);
   EXPECT_EQ(hits.point_voxel[4], -1);
-  EXPECT_EQ(h.at(kCenter).last_hit, 11);
+  EXPECT_EQ(h.last_hit(kCenter), 11);
+}
+
+// Voxels keep frames in 16 bits relative to their block (Block::prepare_stamps); frames a
+// multiple of 65536 apart, or any number of frames without touching a block, must change no
+// decision: a hit, the temporal buffer and the burn-in read the true distance in frames.
+TEST(EverFreeMap, DecisionsSurviveFrameGapsOfAnyLength) {
+  EverFreeConfig cfg;
+  cfg.counter_to_reset = 2;
+  History h(cfg);
+  h.free_through_frame_9();
+  ASSERT_TRUE(h.ever_free(kCenter));
+  h.hit(kCenter, 10);
+  h.update(10);
+  EXPECT_EQ(h.at(kCenter).occ_counter, 1);
+  // Each gap after the last hit: the hit is not this frame's (else it would count as a second
+  // consecutive occupied frame and un-free the voxel), and the next hit restarts the count.
+  int f = 10;
+  for (const int gap : {65536, 65536 + 1, 3 * 65536, 100000, 65536 - 1}) {
+    f += gap;
+    h.update(f);
+    EXPECT_TRUE(h.ever_free(kCenter)) << gap;
+    h.hit(kCenter, ++f);
+    h.update(f);
+    EXPECT_EQ(h.at(kCenter).occ_counter, 1) << gap;
+    EXPECT_TRUE(h.ever_free(kCenter)) << gap;
+  }
+}
+
+// Neighbours in a block not touched for longer than 16 bits of frames are still read right:
+// voxel (0, 4, 4) becomes ever-free once free for the burn-in, its neighbours in block
+// (-1, 0, 0) (free since frame 0, untouched since frame 9) not vetoing.
+TEST(EverFreeMap, UntouchedNeighborBlocksKeepTheirHistory) {
+  History h({});
+  h.observe_free(-8, 15);
+  const VoxelIndex edge(0, 4, 4);
+  h.set(edge, 0.1f, 1);  // occupied during frames 0-9
+  for (int f = 0; f < 10; ++f) h.update(f);
+  ASSERT_FALSE(h.ever_free(edge));
+  h.set(edge, 0.4f, 2);
+  for (const int f : {65536 + 2, 65536 + 3}) {
+    h.update_block_of(edge, f);
+    EXPECT_TRUE(h.ever_free(edge)) << f;
+  }
 }
 
 TEST(EverFreeMap, RejectsBadConnectivity) {

@@ -266,6 +266,20 @@ TEST(TsdfMap, RejectsInconsistentConfig) {
   cfg = {};
   cfg.end_subsampling = -1;
   EXPECT_THROW(TsdfMap{cfg}, std::invalid_argument);
+  cfg = {};
+  cfg.max_weight = 70000.0;  // more than a voxel's 16-bit count
+  EXPECT_THROW(TsdfMap{cfg}, std::invalid_argument);
+}
+
+// Voxels keep frames in 16 bits relative to their block (Block::prepare_stamps). Frames a
+// multiple of 65536 apart must not look alike: a ray of a later frame would take the voxels
+// its predecessor carved for carved in this frame and stop after max_ray_collisions of them.
+TEST(TsdfMap, FramesFarApartNeverLookLikeTheSameFrame) {
+  TsdfMap map;
+  const Eigen::Vector3f o(0.1f, 0.1f, 0.1f);
+  const std::vector<std::int32_t> frames = {0, 65536, 131072, 131073, 2 * 65536 + 40000, 1000000};
+  for (std::int32_t f : frames) map.integrate(one_ray(o, {5.1f, 0.1f, 0.1f}), f);
+  for (int k = 0; k <= 26; ++k) EXPECT_FLOAT_EQ(map.voxel({k, 0, 0})->weight, 6.f) << k;
 }
 
 }  // namespace
