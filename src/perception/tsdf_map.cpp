@@ -27,6 +27,33 @@ const TsdfConfig& checked(const TsdfConfig& c) {
   return c;
 }
 
+// One axis of the ray walk (Amanatides & Woo), in voxel units along the walk, which goes from
+// the walk's start toward the sensor (direction -dir): the voxel coordinate and its step, the
+// distance to the next boundary of this axis and between two of them, and what a step adds to
+// the distance along the ray of the voxel centre's foot.
+struct WalkAxis {
+  int idx = 0, step = 0;
+  float t_max = std::numeric_limits<float>::infinity(), t_delta = std::numeric_limits<float>::infinity();
+  float along_step = 0.f;
+};
+
+WalkAxis walk_axis(float start, float dir, float voxel_size) {
+  WalkAxis a;
+  a.idx = static_cast<int>(std::floor(start));
+  const float w = -dir;
+  if (w > 0.f) {
+    a.step = 1;
+    a.t_delta = 1.f / w;
+    a.t_max = (static_cast<float>(a.idx + 1) - start) / w;
+  } else if (w < 0.f) {
+    a.step = -1;
+    a.t_delta = -1.f / w;
+    a.t_max = (static_cast<float>(a.idx) - start) / w;
+  }
+  a.along_step = static_cast<float>(a.step) * voxel_size * dir;
+  return a;
+}
+
 }  // namespace
 
 TsdfMap::TsdfMap(const TsdfConfig& config)
@@ -107,24 +134,9 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
   const Eigen::Vector3f start = (origin + length * dir) * inv_voxel_size_;  // voxel units
   const float length_vox = length * inv_voxel_size_;
 
-  int idx[3], step[3];
-  float t_max[3], t_delta[3];  // voxel units along the walk (direction -dir)
-  for (int a = 0; a < 3; ++a) {
-    idx[a] = static_cast<int>(std::floor(start[a]));
-    const float w = -dir[a];
-    if (w > 0.f) {
-      step[a] = 1;
-      t_delta[a] = 1.f / w;
-      t_max[a] = (static_cast<float>(idx[a] + 1) - start[a]) / w;
-    } else if (w < 0.f) {
-      step[a] = -1;
-      t_delta[a] = -1.f / w;
-      t_max[a] = (static_cast<float>(idx[a]) - start[a]) / w;
-    } else {
-      step[a] = 0;
-      t_delta[a] = t_max[a] = std::numeric_limits<float>::infinity();
-    }
-  }
+  const float voxel = voxel_size_;
+  WalkAxis x = walk_axis(start.x(), dir.x(), voxel), y = walk_axis(start.y(), dir.y(), voxel),
+           z = walk_axis(start.z(), dir.z(), voxel);
 
   const int shift = 31 - __builtin_clz(static_cast<unsigned>(blocks_.voxels_per_side()));
   BlockIndex cached_index(std::numeric_limits<int>::min(), 0, 0);
@@ -134,20 +146,25 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
   // Distance along the ray of the current voxel's centre's foot, kept up to date as the walk
   // steps (one add per step instead of a dot product).
   const float half = 0.5f * voxel_size_;
-  float along = (static_cast<float>(idx[0]) * voxel_size_ + half - origin.x()) * dir.x() +
-                (static_cast<float>(idx[1]) * voxel_size_ + half - origin.y()) * dir.y() +
-                (static_cast<float>(idx[2]) * voxel_size_ + half - origin.z()) * dir.z();
-  const float along_step[3] = {static_cast<float>(step[0]) * voxel_size_ * dir.x(),
-                               static_cast<float>(step[1]) * voxel_size_ * dir.y(),
-                               static_cast<float>(step[2]) * voxel_size_ * dir.z()};
+  float along = (static_cast<float>(x.idx) * voxel + half - origin.x()) * dir.x() +
+                (static_cast<float>(y.idx) * voxel + half - origin.y()) * dir.y() +
+                (static_cast<float>(z.idx) * voxel + half - origin.z()) * dir.z();
+  // One step across the boundary of axis `a`, or false if the next voxel lies beyond the sensor.
+  auto advance = [&along, length_vox](WalkAxis& a) {
+    if (a.t_max > length_vox) return false;
+    a.idx += a.step;
+    a.t_max += a.t_delta;
+    along += a.along_step;
+    return true;
+  };
   while (true) {
-    const BlockIndex b(idx[0] >> shift, idx[1] >> shift, idx[2] >> shift);
+    const BlockIndex b(x.idx >> shift, y.idx >> shift, z.idx >> shift);
     if (b != cached_index) {
       block = &block_for(b, frame);
       now = block->stamp(frame);
       cached_index = b;
     }
-    Voxel& v = block->voxels[blocks_.local_index(VoxelIndex(idx[0], idx[1], idx[2]))];
+    Voxel& v = block->voxels[blocks_.local_index(VoxelIndex(x.idx, y.idx, z.idx))];
 
     // Projective signed distance: from the voxel centre's foot on the ray to the surface point.
     const float sdf = surface ? range - along : tau;
@@ -162,11 +179,12 @@ void TsdfMap::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
       update(v, sdf, now);  // within the band: equation 1 leaves the distance as it is
     }  // else: more than tau behind the surface, unknown
 
-    const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    if (t_max[a] > length_vox) return;  // the next voxel lies beyond the sensor
-    idx[a] += step[a];
-    t_max[a] += t_delta[a];
-    along += along_step[a];
+    // The nearest boundary (ties to z, then y). Each axis a named variable, not an array
+    // indexed by the chosen axis: that kept the walk's state in memory, every step waiting on
+    // reloading what the previous one stored.
+    const bool more = x.t_max < y.t_max ? (x.t_max < z.t_max ? advance(x) : advance(z))
+                                        : (y.t_max < z.t_max ? advance(y) : advance(z));
+    if (!more) return;
   }
 }
 

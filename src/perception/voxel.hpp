@@ -5,7 +5,6 @@
 // block the low bits.
 
 #include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -37,10 +36,18 @@ struct Voxel {
 };
 static_assert(sizeof(Voxel) == 16);
 
+/// static_cast<int>(std::floor(x)) for finite x within int range, exactly: truncation, one
+/// down for a negative non-integer. The build targets baseline x86-64, without SSE4.1's
+/// roundss, where std::floor is a dozen instructions; detection and integration take three
+/// per point (124k a KITTI scan).
+inline int floor_to_int(float x) {
+  const int t = static_cast<int>(x);
+  return t - (x < static_cast<float>(t) ? 1 : 0);
+}
+
 inline VoxelIndex voxel_index_of(const Eigen::Vector3f& p, float inv_voxel_size) {
-  return {static_cast<int>(std::floor(p.x() * inv_voxel_size)),
-          static_cast<int>(std::floor(p.y() * inv_voxel_size)),
-          static_cast<int>(std::floor(p.z() * inv_voxel_size))};
+  return {floor_to_int(p.x() * inv_voxel_size), floor_to_int(p.y() * inv_voxel_size),
+          floor_to_int(p.z() * inv_voxel_size)};
 }
 
 inline Eigen::Vector3f voxel_center(const VoxelIndex& v, float voxel_size) {
