@@ -2,7 +2,7 @@
 # a faster person comes up from behind and passes it.
 name: corridor_overtaking
 description: Robot walking a corridor to a goal, a faster person overtaking it from behind
-duration: 30.0
+duration: 35.0          # 18 m at 0.8 m/s is 23 s; the rest is for stepping aside and letting the person pass
 seed: 1
 controller: waypoints
 world:
@@ -10,10 +10,12 @@ world:
   wall_height: 2.5
   ceiling: 2.5            # indoors: the LiDAR sees a ceiling
 robot:
-  start: [0.0, 0.0, 0.0]
-  task: {goal: [18.0, 0.0, 0.0]}
+  start: [0.5, 0.0, 0.0]
+  task: {goal: [18.5, 0.0, 0.0]}
 sensor: {model: mid360}
 humans:
-  # starts 1.5 m behind the robot's start once the robot is ~2 m ahead; at 1.5 m/s against the
-  # robot's 0.8 m/s it catches up about 5 s later, near x = 8
-  - {model: social_force, start: [-1.5, 0.1], goal: [23.5, 0.1], speed: 1.5, start_time: 3.0}
+  # stands 1.9 m behind the robot's start, by the corridor's end wall (x = -2): outside the
+  # robot's 1.2 m conflict radius also with the suite's offsets of both, so the only encounter
+  # is the overtaking. Sets off once the robot is ~2 m ahead; at 1.5 m/s against the robot's
+  # 0.8 m/s it catches up about 6 s later, near x = 8
+  - {model: social_force, start: [-1.4, 0.1], goal: [23.5, 0.1], speed: 1.5, start_time: 3.0}
