@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <string_view>
@@ -57,14 +58,18 @@ TEST(Dds, TwistTravelsBetweenParticipants) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (w.matched() == 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(w.matched(), 1u) << "the best-effort reader did not match the reliable writer";
+  // At least: another process on this host may have picked the same domain (parallel ctest),
+  // so its endpoints and messages may show up too; only ours count.
+  ASSERT_GE(w.matched(), 1u) << "the best-effort reader did not match the reliable writer";
   w.write(to_dds(Command{0.5, -0.25, 0.1}));
   std::optional<Command> got;
   WaitSet ws(b);
   ws.attach(r.handle());
   while (!got && std::chrono::steady_clock::now() < deadline) {
     ws.wait(std::chrono::milliseconds(100));
-    r.take([&](const geometry_msgs_msg_dds__Twist_& m) { got = command_from_dds(m); });
+    r.take([&](const geometry_msgs_msg_dds__Twist_& m) {
+      if (m.linear.x == 0.5) got = command_from_dds(m);
+    });
   }
   ASSERT_TRUE(got);
   EXPECT_DOUBLE_EQ(got->vx, 0.5);
@@ -83,7 +88,7 @@ TEST(Dds, ALivoxCustomMsgTakenAsBytesDecodesToPerPointTime) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (w.matched() == 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(w.matched(), 1u);
+  ASSERT_GE(w.matched(), 1u);  // see TwistTravelsBetweenParticipants
   PointFrame f;
   f.stamp = 1765800012.5;
   for (int i = 0; i < 1000; ++i) {
@@ -104,7 +109,13 @@ TEST(Dds, ALivoxCustomMsgTakenAsBytesDecodesToPerPointTime) {
   ws.attach(r.handle());
   while (got.empty() && std::chrono::steady_clock::now() < deadline) {
     ws.wait(std::chrono::milliseconds(100));
-    r.take_cdr([&](std::string_view cdr) { got.push_back(decode_livox_custom_msg(cdr, &dropped)); });
+    r.take_cdr([&](std::string_view cdr) {
+      std::size_t frame_dropped = 0;
+      PointFrame frame = decode_livox_custom_msg(cdr, &frame_dropped);
+      if (std::abs(frame.stamp - f.stamp) > 1e-6) return;  // another process's
+      got.push_back(std::move(frame));
+      dropped += frame_dropped;
+    });
   }
   ASSERT_EQ(got.size(), 1u);
   const PointFrame& back = got.front();

@@ -229,7 +229,7 @@ TEST(NodeInputs, LivoxCustomMsgFramesAreTakenWithTheirNonFinitePointsCounted) {
                                                       QosProfile::default_profile());
   const auto deadline = Clock::now() + milliseconds(5000);
   while (lidar.matched() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
-  ASSERT_EQ(lidar.matched(), 1u);
+  ASSERT_GE(lidar.matched(), 1u);  // another process may share the domain (see dds_test.cpp)
   CustomMsgOut out;
   for (int k = 0; k < 3; ++k) {
     PointFrame f;
