@@ -1,5 +1,8 @@
 #include "perception/clusterer.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -18,12 +21,63 @@ const ClusterConfig& checked(const ClusterConfig& c) {
     throw std::invalid_argument("clustering: need 0 <= min_extent <= max_extent");
   if (!(c.visible_side_depth >= 0.0 && c.visible_side_depth <= 1.0))
     throw std::invalid_argument("clustering.visible_side_depth must be in [0, 1] m");
+  if (!(c.max_object_width > 0.0)) throw std::invalid_argument("clustering.max_object_width must be positive");
   return c;
 }
 
 int find_root(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
+}
+
+// Splits `points` (indices into the cloud) while wider than max_object_width (see ClusterConfig)
+// and appends the parts to `out`. The cut is the exact 2-means of the points' positions along
+// their principal ground axis: sorted, the split that leaves the least summed squared spread.
+void split_wide(std::vector<std::int32_t> points, const PosedCloud& cloud, const ClusterConfig& config,
+                std::vector<std::vector<std::int32_t>>& out) {
+  const auto n = static_cast<std::ptrdiff_t>(points.size());
+  const auto min_part = static_cast<std::ptrdiff_t>(std::max(config.min_cluster_size, 1));
+  if (n >= 2 * min_part) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (std::int32_t i : points) mean += cloud.points[i].head<2>().cast<double>();
+    mean /= static_cast<double>(n);
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (std::int32_t i : points) {
+      const Eigen::Vector2d d = cloud.points[i].head<2>().cast<double>() - mean;
+      scatter += d * d.transpose();
+    }
+    const Eigen::Vector2d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(1);
+    std::vector<std::pair<double, std::int32_t>> along(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k)
+      along[k] = {axis.dot(cloud.points[points[k]].head<2>().cast<double>() - mean), points[k]};
+    std::sort(along.begin(), along.end());
+    if (along.back().first - along.front().first > config.max_object_width) {
+      // Prefix sums give each split's spread in O(1): sum (s - mean)^2 = sum s^2 - (sum s)^2 / m.
+      std::vector<double> sum(along.size() + 1, 0.0), sum_sq(along.size() + 1, 0.0);
+      for (std::size_t k = 0; k < along.size(); ++k) {
+        sum[k + 1] = sum[k] + along[k].first;
+        sum_sq[k + 1] = sum_sq[k] + along[k].first * along[k].first;
+      }
+      const auto spread = [&](std::ptrdiff_t from, std::ptrdiff_t to) {
+        const double s = sum[to] - sum[from];
+        return sum_sq[to] - sum_sq[from] - s * s / static_cast<double>(to - from);
+      };
+      std::ptrdiff_t best = min_part;
+      double best_spread = std::numeric_limits<double>::infinity();
+      for (std::ptrdiff_t cut = min_part; cut <= n - min_part; ++cut) {
+        const double total = spread(0, cut) + spread(cut, n);
+        if (total < best_spread) best_spread = total, best = cut;
+      }
+      std::vector<std::int32_t> left, right;
+      for (std::ptrdiff_t k = 0; k < n; ++k) (k < best ? left : right).push_back(along[k].second);
+      std::sort(left.begin(), left.end());
+      std::sort(right.begin(), right.end());
+      split_wide(std::move(left), cloud, config, out);
+      split_wide(std::move(right), cloud, config, out);
+      return;
+    }
+  }
+  out.push_back(std::move(points));
 }
 
 }  // namespace
@@ -110,31 +164,40 @@ std::vector<std::vector<std::int32_t>> Clusterer::merge(std::vector<std::vector<
 
 std::vector<Cluster> Clusterer::cluster(const VoxelHits& hits, const PosedCloud& cloud, float voxel_size) {
   const auto groups = merge(grow(hits), hits, voxel_size);
-  std::vector<Cluster> clusters(groups.size());
-  std::vector<std::int32_t> cluster_of(hits.voxels.size(), -1);
-  std::vector<Eigen::Vector3f> origin_sum(groups.size(), Eigen::Vector3f::Zero());
-  for (std::size_t c = 0; c < groups.size(); ++c)
-    for (std::int32_t v : groups[c]) {
-      cluster_of[v] = static_cast<std::int32_t>(c);
-      clusters[c].voxels.push_back(hits.voxels[v]);
-    }
+  // The points of each merged group, in ascending order, then the groups split where too wide.
+  std::vector<std::int32_t> group_of(hits.voxels.size(), -1);
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (std::int32_t v : groups[g]) group_of[v] = static_cast<std::int32_t>(g);
+  std::vector<std::vector<std::int32_t>> group_points(groups.size());
   for (std::size_t i = 0; i < hits.point_voxel.size(); ++i) {
     const std::int32_t v = hits.point_voxel[i];
-    if (v < 0 || cluster_of[v] < 0) continue;
-    Cluster& c = clusters[cluster_of[v]];
-    c.points.push_back(static_cast<std::int32_t>(i));
-    c.box.extend(cloud.points[i]);
-    c.centroid += cloud.points[i];
-    origin_sum[cluster_of[v]] += cloud.origins[i];
+    if (v >= 0 && group_of[v] >= 0) group_points[group_of[v]].push_back(static_cast<std::int32_t>(i));
   }
+  std::vector<std::vector<std::int32_t>> parts;
+  for (auto& points : group_points) split_wide(std::move(points), cloud, config_, parts);
+
+  std::vector<Cluster> clusters(parts.size());
+  std::vector<std::int32_t> voxel_cluster(hits.voxels.size(), -1);
   const float depth = static_cast<float>(config_.visible_side_depth);
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
+    c.points = std::move(parts[k]);
+    Eigen::Vector3f origin_sum = Eigen::Vector3f::Zero();
+    for (std::int32_t i : c.points) {
+      const std::int32_t v = hits.point_voxel[static_cast<std::size_t>(i)];
+      if (voxel_cluster[v] != static_cast<std::int32_t>(k)) {  // a voxel split between parts joins each
+        voxel_cluster[v] = static_cast<std::int32_t>(k);
+        c.voxels.push_back(hits.voxels[v]);
+      }
+      c.box.extend(cloud.points[i]);
+      c.centroid += cloud.points[i];
+      origin_sum += cloud.origins[i];
+    }
     if (c.points.empty()) continue;
     const float n = static_cast<float>(c.points.size());
     c.centroid /= n;
     c.center = c.centroid;
-    const Eigen::Vector2f sight = c.centroid.head<2>() - origin_sum[k].head<2>() / n;
+    const Eigen::Vector2f sight = c.centroid.head<2>() - origin_sum.head<2>() / n;
     const float distance = sight.norm();
     // Directly above or below the sensor there is no side facing it to correct for.
     if (distance > depth) c.center.head<2>() += (depth / distance) * sight;

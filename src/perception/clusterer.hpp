@@ -2,8 +2,8 @@
 // Clustering of the dynamic points (the paper's equation 3 at voxel level, with delta one voxel):
 // region growing over the voxels hit this frame, expanding through ever-free ones and taking in
 // one rim of occupied, not ever-free voxels (a person's feet, the part of them in voxels next
-// to a surface). Clusters closer than a separation are merged; clusters that are not
-// person-sized (points, extent) are dropped.
+// to a surface). Clusters closer than a separation are merged; clusters wider on the ground than
+// one person are split; clusters that are not person-sized (points, extent) are dropped.
 
 #include <cstdint>
 #include <vector>
@@ -26,6 +26,7 @@ struct ClusterConfig {
   double min_extent = 0.25;             ///< m, box diagonal
   double max_extent = 2.5;              ///< m, box diagonal
   double visible_side_depth = 0.1;      ///< m, see visit()
+  double max_object_width = 0.9;        ///< m, see visit()
 
   template <class V>
   void visit(V& v) {
@@ -45,6 +46,12 @@ struct ClusterConfig {
       "sight on the ground: the LiDAR sees only the side facing it (a round body of radius r "
       "seen by parallel rays: pi r / 4; a person's 0.17 m torso 0.13 m, head and legs less; "
       "0.09-0.12 m measured on simulated people), m");
+    v("max_object_width", max_object_width,
+      "a cluster whose points spread wider than this along their principal ground axis is split "
+      "in two where that spread is least (exact 1-D 2-means), and each part again, while both "
+      "parts keep min_cluster_size points: people walking side by side, under a voxel's rim "
+      "apart, otherwise grow into one cluster tracked between them. One person spans 0.4-0.7 m, "
+      "two side by side 1.0 m or more, m");
   }
 };
 

@@ -39,6 +39,7 @@ ClusterConfig unfiltered() {
   cfg.min_extent = 0.0;
   cfg.max_extent = 1e9;
   cfg.max_cluster_size = 1 << 30;
+  cfg.max_object_width = 1e9;  // growth and merging alone
   return cfg;
 }
 
@@ -196,6 +197,43 @@ TEST(Clusterer, DefaultSeparationJoinsPiecesTouchingAlongAnEdge) {
   EXPECT_TRUE(Clusterer(cfg).keep(person));  // 28 >= 25 points: neither piece alone would pass
   cfg.min_cluster_separation = 0.2;          // Dynablox's: face neighbours only
   EXPECT_EQ(Clusterer(cfg).cluster(f.hits, f.cloud, kVoxel).size(), 3u);
+}
+
+// Two people walking side by side, 0.8 m apart, touching at the hands: one cluster 1.2 m wide,
+// which the default splits into the two people; one person alone is not split, and neither is a
+// cluster whose parts would fall under min_cluster_size.
+TEST(Clusterer, PeopleSideBySideAreSplitAndOnePersonIsNot) {
+  Rng rng(7);
+  auto person = [&](Frame& f, int y0) {
+    for (int x = 0; x < 2; ++x)
+      for (int y = y0; y < y0 + 2; ++y)
+        for (int z = 0; z < 8; ++z) f.add({x, y, z}, true, 2, &rng);  // 0.4 x 0.4 x 1.6 m, 64 points
+  };
+  Frame pair;
+  person(pair, 0);
+  person(pair, 4);
+  pair.add({0, 2, 4}, true, 2, &rng);  // the hands
+  pair.add({0, 3, 4}, true, 2, &rng);
+  ASSERT_EQ(Clusterer(unfiltered()).cluster(pair.hits, pair.cloud, kVoxel).size(), 1u);
+  auto clusters = Clusterer().cluster(pair.hits, pair.cloud, kVoxel);
+  ASSERT_EQ(clusters.size(), 2u);
+  std::sort(clusters.begin(), clusters.end(),
+            [](const Cluster& a, const Cluster& b) { return a.centroid.y() < b.centroid.y(); });
+  EXPECT_NEAR(clusters[0].centroid.y(), 0.2f, 0.05f);
+  EXPECT_NEAR(clusters[1].centroid.y(), 1.0f, 0.05f);
+  EXPECT_EQ(clusters[0].points.size() + clusters[1].points.size(), pair.cloud.size());
+  for (const Cluster& c : clusters) {
+    EXPECT_TRUE(std::is_sorted(c.points.begin(), c.points.end()));
+    EXPECT_LT(c.box.size().y(), 0.75f);
+  }
+
+  Frame one;
+  person(one, 0);
+  EXPECT_EQ(Clusterer().cluster(one.hits, one.cloud, kVoxel).size(), 1u);
+
+  ClusterConfig strict;
+  strict.min_cluster_size = 80;  // each person has 64 points (plus half the hands)
+  EXPECT_EQ(Clusterer(strict).cluster(pair.hits, pair.cloud, kVoxel).size(), 1u);
 }
 
 TEST(Clusterer, RimIsOneVoxelDeepAndNeedsAnEverFreeSeed) {
