@@ -1,19 +1,46 @@
-# A segment of real crowd: 30 s of the UCY zara01 sidewalk (../shared/data/pedestrians, see its
+# A segment of real crowd: 35 s of the UCY zara01 sidewalk (../shared/data/pedestrians, see its
 # SOURCE.md) replayed around the robot, which walks along the sidewalk against and with the
 # flow. Replayed people follow their recorded paths and do not react to the robot, so this
-# scenario measures safety (collisions, clearance) and task, not disturbance. The recording's
+# scenario measures safety (collisions, clearance) and task, not disturbance. The recording
+# covers x = -0.5 to 15.2 here, and the robot's route reaches beyond it at both ends: people
+# walk into the recording for 5 s before their first sample and out of it for 5 s after their
+# last (walk_in, walk_out), so that none appears next to the robot. The recording's
 # walking direction (its +y) becomes +x here, and the sidewalk's centre line y = 0.
+# The street scene is built around where the recorded people walk: the shop fronts' face at
+# y = 4.2 with recessed doorways, lamp posts along the kerb at y = -4; in this window, under the
+# suite's offsets, no person comes within 0.3 m of either. Without them the LiDAR would see
+# only floor and people, and no odometry could tell where the robot is. The window starts when
+# the nearest person is 10 m from the robot (7 m under the suite's time shifts): the robot's
+# perception starts with an empty map and needs a second or two before it sees anyone.
 # Needs the shared data folder next to the checkout: without it the scenario does not load
 # (and `stepaside bench` skips it with a message).
 name: crowd_replay
-description: Robot walking along a sidewalk through 30 s of recorded crowd (UCY zara01)
-duration: 30.0
+description: Robot walking along a sidewalk through 35 s of recorded crowd (UCY zara01)
+duration: 35.0
 seed: 1
 controller: waypoints
 robot:
   start: [-1.5, 0.0, 0.0]
   task: {goal: [16.5, 0.0, 0.0]}
+world:
+  boxes:
+    - {center: [-6.5, 4.8, 2.0], size: [15.0, 1.2, 4.0]}   # shop fronts, face at y = 4.2
+    - {center: [5.35, 4.8, 2.0], size: [6.3, 1.2, 4.0]}
+    - {center: [12.6, 4.8, 2.0], size: [5.8, 1.2, 4.0]}
+    - {center: [24.35, 4.8, 2.0], size: [15.3, 1.2, 4.0]}
+    - {center: [1.6, 5.4, 2.0], size: [1.6, 0.4, 4.0]}     # doorways, 1.2 m wide and 1 m deep
+    - {center: [9.1, 5.4, 2.0], size: [1.6, 0.4, 4.0]}
+    - {center: [16.1, 5.4, 2.0], size: [1.6, 0.4, 4.0]}
+  cylinders:                                               # lamp posts
+    - {center: [-10.0, -4.0], radius: 0.12, height: 4.0}
+    - {center: [3.0, -4.0], radius: 0.12, height: 4.0}
+    - {center: [7.0, -4.0], radius: 0.12, height: 4.0}
+    - {center: [11.0, -4.0], radius: 0.12, height: 4.0}
+    - {center: [15.0, -4.0], radius: 0.12, height: 4.0}
+    - {center: [19.0, -4.0], radius: 0.12, height: 4.0}
+    - {center: [23.0, -4.0], radius: 0.12, height: 4.0}
 sensor: {model: mid360}
 humans:
   - {replay: ../../shared/data/pedestrians/zara01/obsmat.txt, frame_period: 0.04, rotation: -1.5707963,
-     offset: [-5.5, -1.6], window: [110.0, 140.0]}
+     offset: [-5.5, -1.6], window: [106.0, 141.0],
+     walk_in: 5.0, walk_out: 5.0}

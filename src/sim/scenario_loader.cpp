@@ -21,6 +21,12 @@ double positive(const YamlNode& node) {
   return v;
 }
 
+double non_negative(const YamlNode& node) {
+  const double v = node.as<double>();
+  if (!(v >= 0.0)) node.fail("must not be negative");
+  return v;
+}
+
 Pose2 read_pose2(const YamlNode& node) {
   const auto items = node.elements();
   if (items.size() != 2 && items.size() != 3) node.fail("expected [x, y] or [x, y, yaw]");
@@ -128,9 +134,36 @@ HumanSpec read_walker(const YamlNode& node, HumanSpec::Model model) {
   return h;
 }
 
+// A recording's people appear where its camera first sees them and vanish where it last does.
+// Around a robot that walks in and out of that view, they would appear next to it. So a person
+// walking (>= 0.3 m/s over their first or last recorded second) at either end is extended by
+// one straight sample at that velocity, `walk_in` seconds before the first and `walk_out`
+// seconds after the last: they walk into and out of the recording from afar.
+void extend_walk(std::vector<std::pair<Time, Eigen::Vector2d>>& samples, double walk_in, double walk_out) {
+  constexpr double kVelocitySpan = 1.0, kMinWalkingSpeed = 0.3;
+  // Mean velocity from sample `from` to the first sample at least kVelocitySpan away in time,
+  // stepping by `dir` (+1 or -1; the other end if the track is shorter).
+  const auto velocity = [&](std::ptrdiff_t from, std::ptrdiff_t dir) {
+    const auto n = static_cast<std::ptrdiff_t>(samples.size());
+    std::ptrdiff_t to = from + dir;
+    while (to + dir >= 0 && to + dir < n && std::abs(samples[to].first - samples[from].first) < kVelocitySpan) to += dir;
+    return Eigen::Vector2d((samples[to].second - samples[from].second) / (samples[to].first - samples[from].first));
+  };
+  const Eigen::Vector2d v_in = velocity(0, 1), v_out = velocity(static_cast<std::ptrdiff_t>(samples.size()) - 1, -1);
+  if (walk_in > 0.0 && v_in.norm() >= kMinWalkingSpeed) {
+    const auto [t, p] = samples.front();
+    samples.insert(samples.begin(), {t - walk_in, p - walk_in * v_in});
+  }
+  if (walk_out > 0.0 && v_out.norm() >= kMinWalkingSpeed) {
+    const auto [t, p] = samples.back();
+    samples.emplace_back(t + walk_out, p + walk_out * v_out);
+  }
+}
+
 // A replay entry expands into one HumanSpec per recorded person inside the time window.
 void read_replay(const YamlNode& node, std::vector<HumanSpec>& humans) {
-  node.expect_only({"replay", "frame_period", "offset", "rotation", "time_offset", "window", "ids", "height"});
+  node.expect_only(
+      {"replay", "frame_period", "offset", "rotation", "time_offset", "window", "ids", "height", "walk_in", "walk_out"});
   const YamlNode file_node = node["replay"];
   const std::filesystem::path file = file_node.resolve_path();
   if (!std::filesystem::exists(file)) file_node.fail(fmt::format("replay file '{}' does not exist", file.string()));
@@ -141,6 +174,9 @@ void read_replay(const YamlNode& node, std::vector<HumanSpec>& humans) {
   node.read("rotation", rotation);
   node.read("time_offset", time_offset);
   node.read("height", height);
+  double walk_in = 0.0, walk_out = 0.0;
+  if (auto w = node.find("walk_in")) walk_in = non_negative(*w);
+  if (auto w = node.find("walk_out")) walk_out = non_negative(*w);
   Eigen::Vector2d window(0.0, std::numeric_limits<double>::infinity());
   if (auto w = node.find("window")) {
     window = w->as<Eigen::Vector2d>();
@@ -163,6 +199,7 @@ void read_replay(const YamlNode& node, std::vector<HumanSpec>& humans) {
       h.samples.emplace_back(t_rec - window.x() + time_offset, R * s.position + offset);
     }
     if (h.samples.size() < 2) continue;
+    extend_walk(h.samples, walk_in, walk_out);
     h.start = h.samples.front().second;
     humans.push_back(std::move(h));
   }

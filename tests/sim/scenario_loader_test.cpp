@@ -16,6 +16,11 @@ namespace fs = std::filesystem;
 
 const fs::path kScenarios = fs::path(STEPASIDE_SOURCE_DIR) / "scenarios";
 
+// One line of a Social-GAN trajectory file: frame, person id, x, y.
+std::string fmt_line(int frame, int id, double x, double y) {
+  return std::to_string(frame) + " " + std::to_string(id) + " " + std::to_string(x) + " " + std::to_string(y) + "\n";
+}
+
 TEST(ScenarioLoader, EveryShippedScenarioLoads) {
   int count = 0;
   const bool have_shared = fs::exists(fs::path(STEPASIDE_SHARED_DIR) / "data" / "pedestrians");
@@ -76,6 +81,38 @@ TEST(ScenarioLoader, ReplaysRecordedPedestrians) {
     // Window [100, 120] s of the recording maps to [3, 23] s of the scenario.
     EXPECT_GE(h.samples.front().first, 3.0 - 1e-9);
     EXPECT_LE(h.samples.back().first, 23.0 + 1e-9);
+  }
+}
+
+class ReplayWalk : public testing::TempDirTest {};
+
+// People walk into a recording from afar and out of it, instead of appearing where its camera
+// first sees them: one person walking +x at 1 m/s (frames 10..30 at 0.1 s), one standing.
+TEST_F(ReplayWalk, WalkingPeopleAreExtendedStraightAtTheirEndVelocitiesStandingOnesAreNot) {
+  std::string rec;
+  for (int f = 10; f <= 30; ++f) rec += fmt_line(f, 1, 0.1 * f, 2.0) + fmt_line(f, 2, 5.0, 5.0);
+  write("rec.txt", rec);
+  const fs::path p = write("r.yaml", "duration: 10\nrobot: {start: [0, 0]}\nhumans:\n"
+                                     "  - {replay: rec.txt, frame_period: 0.1, walk_in: 3, walk_out: 2}\n");
+  const Scenario sc = load_scenario(p);
+  ASSERT_EQ(sc.humans.size(), 2u);
+  const auto& walker = sc.humans[0].samples;
+  ASSERT_EQ(walker.size(), 21u + 2u);
+  EXPECT_NEAR(walker.front().first, 1.0 - 3.0, 1e-9);
+  EXPECT_NEAR(walker.front().second.x(), 1.0 - 3.0, 1e-9);
+  EXPECT_NEAR(walker.front().second.y(), 2.0, 1e-9);
+  EXPECT_NEAR(walker.back().first, 3.0 + 2.0, 1e-9);
+  EXPECT_NEAR(walker.back().second.x(), 3.0 + 2.0, 1e-9);
+  EXPECT_EQ(sc.humans[0].start, walker.front().second);
+  EXPECT_EQ(sc.humans[1].samples.size(), 21u) << "a standing person is not extended";
+
+  write("neg.yaml", "duration: 10\nrobot: {start: [0, 0]}\nhumans:\n"
+                    "  - {replay: rec.txt, frame_period: 0.1, walk_in: -1}\n");
+  try {
+    load_scenario(dir_ / "neg.yaml");
+    ADD_FAILURE() << "a negative walk_in was accepted";
+  } catch (const formats::FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("walk_in: must not be negative"));
   }
 }
 
