@@ -158,6 +158,17 @@ ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, 
     out.risk = out.risk || c.risk;
     out.tracks.push_back(c);
   }
+  // A track at risk that is no longer listed (perception lost it for a few frames, or it left
+  // the view) says nothing about the person having gone: its flag clears as if its prediction
+  // were clear, after clear_time. Dropped at once, a detection gap ended the avoidance, and the
+  // person, found again under a new id, started a second one.
+  for (auto& [id, h] : state_) {
+    if (next_state.count(id) || !h.risk) continue;
+    if (step(h, t_now, false, true)) {
+      next_state[id] = h;
+      out.risk = true;
+    }
+  }
   state_ = std::move(next_state);
   return out;
 }

@@ -100,8 +100,10 @@ class ConflictRisk {
   /// Throws std::invalid_argument for a config that cannot work (a negative or non-finite field).
   explicit ConflictRisk(const ConflictRiskConfig& config = {});
 
-  /// Assesses the listed tracks at t_now against the robot's future (see the file comment). The
-  /// state of tracks not listed is forgotten, so a track that reappears starts without risk.
+  /// Assesses the listed tracks at t_now against the robot's future (see the file comment). A
+  /// track not listed is forgotten, except that one whose flag was up keeps it (in `risk`, not
+  /// in `tracks`) until clear_time has passed, as if its prediction had turned clear: losing a
+  /// track for a few frames is no sign that the person has gone.
   /// A rejected call returns its status, no tracks and the risk flag as it was.
   ConflictAssessment update(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                             std::span<const StampedPose> robot_future);

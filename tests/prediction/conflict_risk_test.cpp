@@ -181,9 +181,35 @@ TEST(ConflictRisk, RejectsBadInputAndKeepsItsState) {
   EXPECT_TRUE(risk.risk());
   EXPECT_STRNE(to_string(rejected.status), "unknown");
 
-  // A track no longer listed is forgotten.
-  EXPECT_FALSE(risk.update(1.2, predictor, std::vector<TrackId>{}, robot).risk);
+  // A track at risk that is no longer listed holds the flag for clear_time (1 s), then is
+  // forgotten.
+  const ConflictAssessment lost = risk.update(1.2, predictor, std::vector<TrackId>{}, robot);
+  EXPECT_TRUE(lost.risk);
+  EXPECT_TRUE(lost.tracks.empty());
+  EXPECT_TRUE(risk.update(2.1, predictor, std::vector<TrackId>{}, robot).risk);
+  EXPECT_FALSE(risk.update(2.25, predictor, std::vector<TrackId>{}, robot).risk);
   EXPECT_FALSE(risk.risk());
+}
+
+// A person lost for a few frames and found again under a new id: the flag stays up throughout,
+// so the robot does not resume in the gap; a track that was never at risk is forgotten at once.
+TEST(ConflictRisk, ALostTrackKeepsItsFlagForClearTime) {
+  Predictor predictor;
+  walk(predictor, {4.0, 0.0}, {-1.0, 0.0}, 0.0, 1.0);
+  ConflictRisk risk;
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  const std::vector<TrackId> ids = {kId};
+  risk.update(1.0, predictor, ids, robot);
+  ASSERT_TRUE(risk.update(1.1, predictor, ids, robot).risk);
+  for (double t = 1.2; t < 1.85; t += 0.1)
+    EXPECT_TRUE(risk.update(t, predictor, std::vector<TrackId>{}, robot).risk) << "lost at t = " << t;
+
+  ConflictRisk never;
+  Predictor far;
+  walk(far, {4.0, 5.0}, {-1.0, 0.0}, 0.0, 1.0);  // passes 5 m to the side: never at risk
+  EXPECT_FALSE(never.update(1.0, far, ids, robot).risk);
+  EXPECT_FALSE(never.update(1.1, far, std::vector<TrackId>{}, robot).risk);
+  EXPECT_FALSE(never.risk());
 }
 
 TEST(ConflictRisk, RejectsAConfigThatCannotWork) {
