@@ -19,6 +19,7 @@ const ClusterConfig& checked(const ClusterConfig& c) {
     throw std::invalid_argument("clustering: need 0 <= min_cluster_size <= max_cluster_size");
   if (!(c.min_extent >= 0.0 && c.max_extent >= c.min_extent))
     throw std::invalid_argument("clustering: need 0 <= min_extent <= max_extent");
+  if (!(c.min_height >= 0.0)) throw std::invalid_argument("clustering.min_height must be >= 0");
   if (!(c.visible_side_depth >= 0.0 && c.visible_side_depth <= 1.0))
     throw std::invalid_argument("clustering.visible_side_depth must be in [0, 1] m");
   if (!(c.max_object_width > 0.0)) throw std::invalid_argument("clustering.max_object_width must be positive");
@@ -208,8 +209,9 @@ std::vector<Cluster> Clusterer::cluster(const VoxelHits& hits, const PosedCloud&
 bool Clusterer::keep(const Cluster& c) const {
   const auto n = static_cast<int>(c.points.size());
   const double extent = c.box.extent();
+  const double height = c.box.empty() ? 0.0 : c.box.size().z();
   return n >= config_.min_cluster_size && n <= config_.max_cluster_size &&
-         extent >= config_.min_extent && extent <= config_.max_extent;
+         extent >= config_.min_extent && extent <= config_.max_extent && height >= config_.min_height;
 }
 
 }  // namespace stepaside::perception

@@ -25,6 +25,7 @@ struct ClusterConfig {
   int max_cluster_size = 2500;          ///< points
   double min_extent = 0.25;             ///< m, box diagonal
   double max_extent = 2.5;              ///< m, box diagonal
+  double min_height = 0.3;              ///< m, see visit()
   double visible_side_depth = 0.1;      ///< m, see visit()
   double max_object_width = 0.9;        ///< m, see visit()
 
@@ -41,6 +42,12 @@ struct ClusterConfig {
     v("max_cluster_size", max_cluster_size, "most points of a kept cluster");
     v("min_extent", min_extent, "smallest bounding-box diagonal of a kept cluster, m");
     v("max_extent", max_extent, "largest bounding-box diagonal of a kept cluster, m");
+    v("min_height", min_height,
+      "smallest vertical extent of a kept cluster, m. A person seen by the MID360 spans 0.7 m or "
+      "more from its 0.5 m minimum range on (1.4 m at 1 m), and the head and shoulders of someone "
+      "walking behind another about 0.3 m; a patch of floor seen at a grazing angle, whose "
+      "points a small pose error lifts into the ever-free space above it, less. 0.5 m cost "
+      "corridor_multi 5 % of its successes. 0 keeps every height");
     v("visible_side_depth", visible_side_depth,
       "how far the centre of an object lies behind the mean of its points, along the line of "
       "sight on the ground: the LiDAR sees only the side facing it (a round body of radius r "

@@ -39,6 +39,7 @@ ClusterConfig unfiltered() {
   cfg.min_extent = 0.0;
   cfg.max_extent = 1e9;
   cfg.max_cluster_size = 1 << 30;
+  cfg.min_height = 0.0;
   cfg.max_object_width = 1e9;  // growth and merging alone
   return cfg;
 }
@@ -268,6 +269,15 @@ TEST(Clusterer, DefaultFiltersKeepPersonSizedClusters) {
   Frame pole = column(15, 4);  // 2.8 m
   cs = clusterer.cluster(pole.hits, pole.cloud, kVoxel);
   EXPECT_FALSE(clusterer.keep(cs[0]));
+  Frame floor;  // a 1.0 x 0.6 m patch one voxel high, 30 points: the size filters alone keep it
+  for (int x = 0; x < 5; ++x)
+    for (int y = 0; y < 3; ++y) floor.add({x, y, 0}, true, 2);
+  cs = clusterer.cluster(floor.hits, floor.cloud, kVoxel);
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_FALSE(clusterer.keep(cs[0]));
+  ClusterConfig any_height;
+  any_height.min_height = 0.0;
+  EXPECT_TRUE(Clusterer(any_height).keep(cs[0]));
 }
 
 
