@@ -3,7 +3,7 @@
 // region growing over the voxels hit this frame, expanding through ever-free ones and taking in
 // one rim of occupied, not ever-free voxels (a person's feet, the part of them in voxels next
 // to a surface). Clusters closer than a separation are merged; clusters wider on the ground than
-// one person are split; clusters that are not person-sized (points, extent) are dropped.
+// one person are split; clusters that are not person-sized (points, extent, height) are dropped.
 
 #include <cstdint>
 #include <vector>
