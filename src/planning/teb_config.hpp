@@ -135,6 +135,16 @@ struct TebConfig {
   double feasibility_min_obstacle_dist = 0.22;
   /// ... and this far from each predicted person (robot radius plus a person's body).
   double feasibility_min_person_dist = 0.6;
+  /// With no feasible band and someone predicted to come within min_person_dist, constant
+  /// velocities are rolled out this long and the one keeping farthest from the people is taken
+  /// instead of braking (escape_velocity.hpp). 3 s, the predictions' horizon: over 1.5 s,
+  /// backing away from a person walking at the robot looked best, and they caught up with it.
+  /// 0 brakes as teb_local_planner does.
+  double escape_horizon = 3.0;
+  /// Directions tried (evenly around the robot; the differential model tries ahead and back).
+  int escape_directions = 16;
+  /// An escape must keep the nearest person this much farther than braking, m.
+  double escape_min_gain = 0.1;
 
   template <class V>
   void visit(V& v) {
@@ -197,6 +207,10 @@ struct TebConfig {
     v("feasibility_check_no_poses", feasibility_check_no_poses, "leading poses checked before a band is used");
     v("feasibility_min_obstacle_dist", feasibility_min_obstacle_dist, "clearance each footprint circle of a checked pose needs, m");
     v("feasibility_min_person_dist", feasibility_min_person_dist, "person clearance a checked pose needs, m");
+    v("escape_horizon", escape_horizon,
+      "with no feasible band, how long escape velocities are rolled out (0: brake to a stop), s");
+    v("escape_directions", escape_directions, "directions an escape tries");
+    v("escape_min_gain", escape_min_gain, "how much farther from the people an escape must keep than braking, m");
   }
 };
 

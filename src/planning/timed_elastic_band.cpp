@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "planning/escape_velocity.hpp"
 #include "planning/homotopy_detours.hpp"
 #include "planning/teb_obstacle_term.hpp"
 
@@ -14,6 +18,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool finite(const Pose2& p) { return p.t.allFinite() && std::isfinite(p.yaw); }
 bool finite(const Command& c) { return std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.wz); }
+
+const TebConfig& validated(const TebConfig& c) {
+  if (!(c.escape_horizon >= 0.0 && c.escape_horizon <= 10.0))
+    throw std::invalid_argument("TebConfig.escape_horizon: must be within [0, 10] s");
+  if (c.escape_directions < 1 || c.escape_directions > 360)
+    throw std::invalid_argument("TebConfig.escape_directions: must be within [1, 360]");
+  if (!(c.control_period > 0.0)) throw std::invalid_argument("TebConfig.control_period: must be positive");
+  return c;
+}
 
 // Moves `from` toward `to` by at most `step`.
 double approach(double from, double to, double step) { return std::clamp(to, from - step, from + step); }
@@ -77,12 +90,13 @@ std::string_view to_string(TebResult::Status status) {
     case TebResult::Status::kInvalidInput: return "invalid input";
     case TebResult::Status::kTimeWentBackwards: return "time went backwards";
     case TebResult::Status::kNoFeasibleBand: return "no feasible band";
+    case TebResult::Status::kEscaping: return "escaping";
   }
   return "unknown";
 }
 
 TimedElasticBand::TimedElasticBand(const TebConfig& config)
-    : config_(config), model_(kinematics_of(config.kinematics)) {}
+    : config_(validated(config)), model_(kinematics_of(config.kinematics)) {}
 
 double TimedElasticBand::margin(const Eigen::Vector2d& p, Time t, const TebScene& scene) const {
   double m = kInf;
@@ -294,7 +308,18 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
       best = static_cast<int>(k);
     }
   }
-  if (best < 0) return fallback(TebResult::Status::kNoFeasibleBand, "no feasible band: braking to a stop");
+  if (best < 0) {
+    const Command previous = last_command_.value_or(request.velocity);
+    fallback(TebResult::Status::kNoFeasibleBand, "no feasible band: braking to a stop");
+    const Escape escape = escape_velocity({request.now, request.start, previous, request.field, people}, config_, model_);
+    if (!escape.escaping) return result;
+    result.status = TebResult::Status::kEscaping;
+    result.message = fmt::format("no feasible band: escaping, the nearest person {:.2f} m away instead of {:.2f} m",
+                                 escape.clearance, escape.braking_clearance);
+    result.command = escape.command;
+    last_command_ = result.command;
+    return result;
+  }
   if (best > 0 && current_cost < kInf && best_cost >= config_.selection_cost_hysteresis * current_cost) best = 0;
   result.switched_class = best > 0;
   band_ = std::move(bands[static_cast<size_t>(best)]);

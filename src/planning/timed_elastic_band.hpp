@@ -15,7 +15,9 @@
 //      between them) clear static obstacles and the predicted people;
 //   5. the command for the next control period is the chosen band's first segment velocity,
 //      within the velocity limits and the acceleration limits from the measured velocity. With
-//      no feasible band the robot brakes to a stop within its limits and the band is dropped.
+//      no feasible band the band is dropped and the robot brakes to a stop within its limits,
+//      unless a person is predicted to come near: then it takes the escape velocity that keeps
+//      it farthest from them (escape_velocity.hpp).
 
 #include <span>
 #include <string>
@@ -42,6 +44,7 @@ struct TebResult {
     kInvalidInput,    ///< non-finite start, goal, velocity or time: braking (or zero)
     kTimeWentBackwards,  ///< now before the previous call's: warm start dropped, braking
     kNoFeasibleBand,  ///< every band failed the solver or the feasibility check: braking
+    kEscaping,        ///< no feasible band, but someone is coming: the escape velocity instead
   };
   Status status = Status::kInvalidInput;
   Command command;          ///< body frame, for the next control_period
