@@ -21,7 +21,7 @@ namespace stepaside::perception {
 struct ClusterConfig {
   int connectivity = 6;                 ///< voxel neighbourhood of region growing: 6, 18, 26
   double min_cluster_separation = 0.3;  ///< m, clusters with voxel centres this close merge
-  int min_cluster_size = 25;            ///< points
+  int min_cluster_size = 15;            ///< points, see visit()
   int max_cluster_size = 2500;          ///< points
   double min_extent = 0.25;             ///< m, box diagonal
   double max_extent = 2.5;              ///< m, box diagonal
@@ -38,7 +38,11 @@ struct ClusterConfig {
       "apart and their voxels often touch only along an edge (0.28 m): 0.3 joins those pieces "
       "(not corner neighbours, 0.35 m), so a person walking into view is one cluster of enough "
       "points a frame or more sooner");
-    v("min_cluster_size", min_cluster_size, "fewest points of a kept cluster");
+    v("min_cluster_size", min_cluster_size,
+      "fewest points of a kept cluster. The MID360 puts 13-30 points a frame on a person 9-10 m "
+      "away (Dynablox's YAML has 20, for a 128-beam Ouster with four times the density): 15 "
+      "tracks people walking into view from about 10 m instead of 6-7 m; 10 gives false tracks "
+      "(1-4 a minute in the corridors)");
     v("max_cluster_size", max_cluster_size, "most points of a kept cluster");
     v("min_extent", min_extent, "smallest bounding-box diagonal of a kept cluster, m");
     v("max_extent", max_extent, "largest bounding-box diagonal of a kept cluster, m");

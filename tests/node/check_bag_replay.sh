@@ -21,7 +21,13 @@ node "$here/write_bag.mjs" "$work/sim/run.mcap" "$work/bag.mcap"
 # and its goal.
 "$bin" replay "$work/bag.mcap" --perception full --initial-pose 0 0 0.30 0 --goal 20 0 0 \
   --out "$work/replay" >"$work/replay.log" 2>&1 || { cat "$work/replay.log" >&2; exit 1; }
-node "$here/compare_replay.mjs" "$work/sim/report.html" "$work/replay/diagnostics.jsonl" --min-track-cycles 20
+# The bag carries points as float32 with integer-nanosecond offsets, so the replay's poses differ
+# from the in-process run's in the last digits, and a point near a voxel's face can fall on the
+# other side. In the first frames of a track (15-20 points at 9-10 m) that one point moves the
+# centroid by about 0.01 m and the first velocity by up to 0.04 m/s; afterwards the two agree to
+# the report's rounding.
+node "$here/compare_replay.mjs" "$work/sim/report.html" "$work/replay/diagnostics.jsonl" --min-track-cycles 20 \
+  --tolerance 0.02 --velocity-tolerance 0.05
 # The replay's own run.mcap: the bag's messages as they were, /cmd_vel and the Pipeline's topics.
 node "$here/validate_mcap.mjs" "$work/replay/run.mcap" \
   --topics /cmd_vel,/stepaside/tracks,/stepaside/avoidance,/stepaside/plan,/stepaside/dynamic_points,/stepaside/state

@@ -195,7 +195,7 @@ TEST(Clusterer, DefaultSeparationJoinsPiecesTouchingAlongAnEdge) {
   ASSERT_EQ(clusters.size(), 2u);
   const Cluster& person = clusters[0].points.size() > clusters[1].points.size() ? clusters[0] : clusters[1];
   EXPECT_EQ(person.points.size(), 28u);
-  EXPECT_TRUE(Clusterer(cfg).keep(person));  // 28 >= 25 points: neither piece alone would pass
+  EXPECT_TRUE(Clusterer(cfg).keep(person));  // 28 points, 1.4 m tall: a person
   cfg.min_cluster_separation = 0.2;          // Dynablox's: face neighbours only
   EXPECT_EQ(Clusterer(cfg).cluster(f.hits, f.cloud, kVoxel).size(), 3u);
 }
@@ -250,17 +250,17 @@ TEST(Clusterer, RimIsOneVoxelDeepAndNeedsAnEverFreeSeed) {
 }
 
 TEST(Clusterer, DefaultFiltersKeepPersonSizedClusters) {
-  Clusterer clusterer;  // 25-2500 points, 0.25-2.5 m extent
+  Clusterer clusterer;  // 15-2500 points, 0.25-2.5 m extent
   auto column = [](int voxels, int points_each) {
     Frame f;
     for (int z = 0; z < voxels; ++z) f.add({0, 0, z}, true, points_each);
     return f;
   };
-  Frame person = column(8, 4);  // 32 points, 1.4 m tall
+  Frame person = column(8, 2);  // 16 points, 1.4 m tall: a person 9-10 m away
   auto cs = clusterer.cluster(person.hits, person.cloud, kVoxel);
   ASSERT_EQ(cs.size(), 1u);
   EXPECT_TRUE(clusterer.keep(cs[0]));
-  Frame sparse = column(8, 3);  // 24 points: too few
+  Frame sparse = column(7, 2);  // 14 points: too few
   cs = clusterer.cluster(sparse.hits, sparse.cloud, kVoxel);
   EXPECT_FALSE(clusterer.keep(cs[0]));
   Frame speck = column(1, 30);  // all points at one place: extent 0
