@@ -42,6 +42,15 @@ std::size_t nearest_segment(const std::vector<Eigen::Vector2d>& path, const Eige
   return best;
 }
 
+// The conventional baseline is teb_local_planner's behaviour: with no feasible band it brakes
+// to a stop. Escaping from a person who walks at the robot (TebConfig::escape_horizon) is the
+// proactive strategy's.
+planning::TebConfig teb_for(const PipelineConfig& c) {
+  planning::TebConfig teb = c.teb;
+  if (c.strategy == "conventional") teb.escape_horizon = 0.0;
+  return teb;
+}
+
 }  // namespace
 
 void validate(const PipelineConfig& c) {
@@ -65,7 +74,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
       local_costmap_(config.costmap),
       field_(config.potential_field),
       selector_(config.avoidance_point),
-      teb_(config.teb),
+      teb_(teb_for(config)),
       orca_(config.orca, config.teb),
       behavior_(config.behavior),
       proactive_(config.strategy == "proactive") {

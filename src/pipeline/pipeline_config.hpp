@@ -26,7 +26,9 @@ struct PipelineConfig {
   std::string perception = "truth";
   /// "proactive": the paper's method (risk -> avoidance point -> resume). "conventional": the
   /// usual goal-driven robot: it plans to its task's pose and treats people as predicted
-  /// obstacles of the local planner, never yielding on purpose (the paper's Fig. 7 baseline).
+  /// obstacles of the local planner, never yielding on purpose (the paper's Fig. 7 baseline);
+  /// its TEB brakes when no band is feasible, as teb_local_planner does (teb.escape_horizon
+  /// applies to the proactive strategy only).
   /// "orca": reciprocal velocity obstacles toward the local goal instead of the TEB (the
   /// social-navigation literature's baseline), never yielding on purpose either.
   std::string strategy = "proactive";
