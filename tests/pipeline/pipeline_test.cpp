@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace stepaside::pipeline {
 namespace {
@@ -97,6 +98,36 @@ TEST(Pipeline, ConventionalNeverYields) {
     p.push_people(t, std::span(&person, 1));
     p.step(t);
     EXPECT_NE(p.diagnostics().state, behavior::State::kAvoiding);
+  }
+}
+
+// The conventional baseline is teb_local_planner's: with no feasible band it brakes, even with
+// the TEB's escape configured (the proactive strategy's). A person walks head-on through a
+// robot that is to drive 3 m ahead; the robot's odometry holds it at the origin.
+TEST(Pipeline, ConventionalBrakesWhenNoBandIsFeasibleItDoesNotEscape) {
+  for (const char* strategy : {"conventional", "proactive"}) {
+    PipelineConfig config;
+    config.strategy = strategy;
+    ASSERT_GT(config.teb.escape_horizon, 0.0);
+    Pipeline p(config);
+    p.set_task(Task::go_to(Pose2(3.0, 0.0, 0.0)), 0.0);
+    int infeasible = 0, escaping = 0;
+    for (int k = 1; k <= 50; ++k) {
+      const Time t = 0.1 * k;
+      p.push_odometry(at_rest(t));
+      p.push_points(empty_frame(t));
+      const ObservedPerson person{1, Eigen::Vector2d(4.0 - 1.3 * t, 0.05)};
+      p.push_people(t, std::span(&person, 1));
+      p.step(t);
+      infeasible += p.diagnostics().planner_status == "no feasible band";
+      escaping += p.diagnostics().planner_status == "escaping";
+    }
+    if (std::string(strategy) == "conventional") {
+      EXPECT_GT(infeasible, 0);
+      EXPECT_EQ(escaping, 0);
+    } else {
+      EXPECT_GT(escaping, 0);
+    }
   }
 }
 
