@@ -16,6 +16,15 @@ PointFrame empty_frame(Time t) {
 
 OdometrySample at_rest(Time t, const Pose2& pose = {}) { return {t, Pose3::from_pose2(pose), {}}; }
 
+// One cycle at time t of a robot held at the origin, with one person seen at `at`.
+Command step_with_person(Pipeline& p, Time t, const Eigen::Vector2d& at) {
+  p.push_odometry(at_rest(t));
+  p.push_points(empty_frame(t));
+  const ObservedPerson person{1, at};
+  p.push_people(t, std::span(&person, 1));
+  return p.step(t);
+}
+
 TEST(Pipeline, StopsWithoutAPoseOrWithAStaleSensorAndSaysWhy) {
   Pipeline p;
   p.set_task(Task::go_to(Pose2(3.0, 0.0, 0.0)), 0.0);
@@ -65,11 +74,7 @@ TEST(Pipeline, ProactiveStandingRobotStepsAsideFromAPersonComingHeadOn) {
   Eigen::Vector2d target = Eigen::Vector2d::Zero();
   for (int k = 1; k <= 30; ++k) {
     const Time t = 0.1 * k;
-    p.push_odometry(at_rest(t));
-    p.push_points(empty_frame(t));
-    const ObservedPerson person{1, Eigen::Vector2d(6.0 - 1.3 * t, 0.0)};
-    p.push_people(t, std::span(&person, 1));
-    p.step(t);
+    step_with_person(p, t, Eigen::Vector2d(6.0 - 1.3 * t, 0.0));
     if (p.diagnostics().state == behavior::State::kAvoiding && p.diagnostics().target) {
       avoided = true;
       target = p.diagnostics().target->t;
@@ -92,11 +97,7 @@ TEST(Pipeline, ConventionalNeverYields) {
   p.set_task(Task::stay(Pose2()), 0.0);
   for (int k = 1; k <= 30; ++k) {
     const Time t = 0.1 * k;
-    p.push_odometry(at_rest(t));
-    p.push_points(empty_frame(t));
-    const ObservedPerson person{1, Eigen::Vector2d(6.0 - 1.3 * t, 0.0)};
-    p.push_people(t, std::span(&person, 1));
-    p.step(t);
+    step_with_person(p, t, Eigen::Vector2d(6.0 - 1.3 * t, 0.0));
     EXPECT_NE(p.diagnostics().state, behavior::State::kAvoiding);
   }
 }
@@ -114,11 +115,7 @@ TEST(Pipeline, ConventionalBrakesWhenNoBandIsFeasibleItDoesNotEscape) {
     int infeasible = 0, escaping = 0;
     for (int k = 1; k <= 50; ++k) {
       const Time t = 0.1 * k;
-      p.push_odometry(at_rest(t));
-      p.push_points(empty_frame(t));
-      const ObservedPerson person{1, Eigen::Vector2d(4.0 - 1.3 * t, 0.05)};
-      p.push_people(t, std::span(&person, 1));
-      p.step(t);
+      step_with_person(p, t, Eigen::Vector2d(4.0 - 1.3 * t, 0.05));
       infeasible += p.diagnostics().planner_status == "no feasible band";
       escaping += p.diagnostics().planner_status == "escaping";
     }
