@@ -39,10 +39,11 @@ struct ClusterConfig {
       "(not corner neighbours, 0.35 m), so a person walking into view is one cluster of enough "
       "points a frame or more sooner");
     v("min_cluster_size", min_cluster_size,
-      "fewest points of a kept cluster. The MID360 puts 13-30 points a frame on a person 9-10 m "
-      "away (Dynablox's YAML has 20, for a 128-beam Ouster with four times the density): 15 "
-      "tracks people walking into view from about 10 m instead of 6-7 m; 10 gives false tracks "
-      "(1-4 a minute in the corridors)");
+      "fewest points of a kept cluster. The MID360 puts 12-30 points a frame on a person 9-10 m "
+      "away (Dynablox's YAML has 20, for DOALS's Ouster OS1-64: up to 131k points a frame over "
+      "33 deg, about 12 times the MID360's 20k over 59 deg per square degree): 15 "
+      "tracks people walking into view from about 10 m instead of under 6 m (corridor_single "
+      "seed 1: 10.0 m, was 5.7 m); 10 gives false tracks (1-4 a minute in the corridors)");
     v("max_cluster_size", max_cluster_size, "most points of a kept cluster");
     v("min_extent", min_extent, "smallest bounding-box diagonal of a kept cluster, m");
     v("max_extent", max_extent, "largest bounding-box diagonal of a kept cluster, m");

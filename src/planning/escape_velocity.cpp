@@ -23,16 +23,14 @@ struct Rollout {
 // horizon, the yaw rate braking to zero, and measures the nearest person's distance at the end
 // of each control period. A step that would come too close to a static obstacle is not taken:
 // the robot stands there from then on (in a corridor, the escape sideways ends at the wall).
-// Only a first step that does so rules the velocity out.
-Rollout roll_out(const EscapeRequest& request, const TebConfig& c, const Command& target) {
+// Only a first step that does so rules the velocity out. `static_floor`: the least footprint
+// distance to static obstacles a step may keep.
+Rollout roll_out(const EscapeRequest& request, const TebConfig& c, double static_floor, const Command& target) {
   Rollout r;
   const double h = c.control_period;
   const int steps = std::max(1, static_cast<int>(std::ceil(c.escape_horizon / h - 1e-9)));
   Command v = request.previous;
   Eigen::Vector3d pose(request.start.t.x(), request.start.t.y(), request.start.yaw);
-  const double start_static =
-      request.field ? teb::footprint_distance(*request.field, pose, c.footprint_circle_offset) : kInf;
-  const double static_floor = std::min(c.feasibility_min_obstacle_dist, start_static - 1e-3);
   for (int k = 1; k <= steps; ++k) {
     v = {approach(v.vx, target.vx, c.acc_lim_x * h), approach(v.vy, target.vy, c.acc_lim_y * h),
          approach(v.wz, 0.0, c.acc_lim_theta * h)};
@@ -61,7 +59,14 @@ Rollout roll_out(const EscapeRequest& request, const TebConfig& c, const Command
 
 Escape escape_velocity(const EscapeRequest& request, const TebConfig& c, teb::Kinematics model) {
   Escape out;
-  const Rollout braking = roll_out(request, c, Command{});
+  // Already closer to a wall than feasibility_min_obstacle_dist: any step that comes no closer.
+  const double start_static =
+      request.field ? teb::footprint_distance(*request.field, Eigen::Vector3d(request.start.x(), request.start.y(),
+                                                                              request.start.yaw),
+                                              c.footprint_circle_offset)
+                    : kInf;
+  const double static_floor = std::min(c.feasibility_min_obstacle_dist, start_static - 1e-3);
+  const Rollout braking = roll_out(request, c, static_floor, Command{});
   out.command = braking.first;
   out.clearance = out.braking_clearance = braking.clearance;
   if (c.escape_horizon <= 0.0 || !(braking.clearance < c.min_person_dist)) return out;
@@ -83,7 +88,7 @@ Escape escape_velocity(const EscapeRequest& request, const TebConfig& c, teb::Ki
                                          std::pow(sa / std::max(vy_limit, 1e-9), 2));
     for (const double fraction : {0.5, 1.0}) {
       const Command target{fraction * limit * ca, omni ? fraction * limit * sa : 0.0, 0.0};
-      const Rollout r = roll_out(request, c, target);
+      const Rollout r = roll_out(request, c, static_floor, target);
       if (r.valid && score(r) > score(best) + 1e-6) best = r;
     }
   }
