@@ -359,7 +359,7 @@ nlohmann::json RunReportBuilder::track_json(const pipeline::TrackDiagnostics& tr
   return j;
 }
 
-nlohmann::json RunReportBuilder::avoidance_json(const planning::AvoidanceChoice& choice, const Eigen::Vector2d& field_goal) {
+nlohmann::json RunReportBuilder::avoidance_json(const planning::AvoidanceChoice& choice, const planning::AvoidanceGoal& field_goal) {
   // The best max_candidates by Q (x* is the best, so it is always kept, first), as int16
   // triples: x, y in cm and Q in hundredths.
   std::vector<std::size_t> order;
@@ -388,7 +388,10 @@ nlohmann::json RunReportBuilder::avoidance_json(const planning::AvoidanceChoice&
                    {"best", best_kept ? 0 : -1},
                    {"path", polyline_cm(choice.path, dropped_non_finite_)}};
   if (finite(choice.point)) j["point"] = {round_to(choice.point.x(), 0.01), round_to(choice.point.y(), 0.01)};
-  if (finite(field_goal)) j["goal"] = {round_to(field_goal.x(), 0.01), round_to(field_goal.y(), 0.01)};
+  if (finite(field_goal.position)) {
+    j["goal"] = {round_to(field_goal.position.x(), 0.01), round_to(field_goal.position.y(), 0.01)};
+    j["goal_rule"] = planning::to_string(field_goal.rule);
+  }
   return j;
 }
 

@@ -83,7 +83,7 @@ class RunReportBuilder {
   std::vector<std::pair<Eigen::Vector3d, std::int32_t>> pipeline_points(const pipeline::Pipeline& pipeline) const;
   bool in_band(const Eigen::Vector3d& w) const;  ///< between floor_height and top_height
   nlohmann::json track_json(const pipeline::TrackDiagnostics& track, Time now);
-  nlohmann::json avoidance_json(const planning::AvoidanceChoice& choice, const Eigen::Vector2d& field_goal);
+  nlohmann::json avoidance_json(const planning::AvoidanceChoice& choice, const planning::AvoidanceGoal& field_goal);
   /// Index into data_["fields"] of a snapshot of the field for this cycle (a new one at most
   /// every field_period), or -1 when there is no usable field.
   int field_snapshot(Time t, const planning::LocalCostmap& costmap, const planning::PotentialField& field);

@@ -11,6 +11,7 @@
 #include "core/command.hpp"
 #include "core/pose.hpp"
 #include "planning/avoidance_point_selector.hpp"
+#include "planning/potential_field_goal.hpp"
 #include "prediction/conflict_risk.hpp"
 
 namespace stepaside::pipeline {
@@ -42,7 +43,8 @@ struct CycleDiagnostics {
 
   /// The avoidance stage ran this cycle (risk, or still avoiding): its candidates and choice.
   std::optional<planning::AvoidanceChoice> avoidance;
-  Eigen::Vector2d field_goal = Eigen::Vector2d::Zero();  ///< x_g of equation 6, when it ran
+  /// x_g of equation 6 and the rule that placed it (potential_field_goal.hpp), when it ran.
+  planning::AvoidanceGoal field_goal;
 
   std::vector<Eigen::Vector2d> global_path;
   std::vector<Pose2> band;         ///< the chosen band's poses

@@ -124,9 +124,9 @@ fg::SceneUpdate avoidance_scene(const CycleDiagnostics& d, double stamp, const s
     e.spheres.push_back({flat(a.point, 0.15), {0.3, 0.3, 0.3}, kChosen});
     e.texts.push_back({flat(a.point, 0.5), true, 12.0, true, kChosen, "x*"});
   }
-  if (finite(d.field_goal)) {
-    e.cubes.push_back({flat(d.field_goal, 0.1), {0.2, 0.2, 0.2}, {1.0, 0.6, 0.0, 0.9}});
-    e.texts.push_back({flat(d.field_goal, 0.45), true, 12.0, true, {1.0, 0.6, 0.0, 1.0}, "x_g"});
+  if (finite(d.field_goal.position)) {
+    e.cubes.push_back({flat(d.field_goal.position, 0.1), {0.2, 0.2, 0.2}, {1.0, 0.6, 0.0, 0.9}});
+    e.texts.push_back({flat(d.field_goal.position, 0.45), true, 12.0, true, {1.0, 0.6, 0.0, 1.0}, "x_g"});
   }
   fg::LinePrimitive path;
   path.thickness = 0.03;

@@ -24,13 +24,17 @@ const char* to_string(GoalRule rule) {
 
 namespace {
 
-// How a person sees a goal: the distance of a point from their path line (oncoming) or from
-// them (standing).
-struct PathLine {
-  Eigen::Vector2d position, left;
-  bool moving;
+// How a person sees a goal: its distance from the path they walk, from `from` along `ahead`
+// (the whole ray when `ray`, else only up to from + ahead); a standing person has ahead = 0.
+struct PathAhead {
+  Eigen::Vector2d from, ahead;
+  bool ray = false;
+  double distance = 0.0;  ///< of the person from the robot
   double gap(const Eigen::Vector2d& x) const {
-    return moving ? std::abs((x - position).dot(left)) : (x - position).norm();
+    const double length2 = ahead.squaredNorm();
+    if (length2 == 0.0) return (x - from).norm();
+    const double u = std::max(0.0, (x - from).dot(ahead) / length2);
+    return (x - (from + (ray ? u : std::min(u, 1.0)) * ahead)).norm();
   }
 };
 
@@ -46,7 +50,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   std::array<Eigen::Vector2d, 3> lateral_sum, along_sum;
   lateral_sum.fill(Eigen::Vector2d::Zero());
   along_sum.fill(Eigen::Vector2d::Zero());
-  std::vector<PathLine> lines;
+  std::vector<PathAhead> paths;
   Eigen::Vector2d direction_sum = Eigen::Vector2d::Zero();  // of the oncoming people's motion
   double weight = 0.0;
   for (const prediction::PredictedPerson& person : people) {
@@ -67,7 +71,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
                  -side * (config.goal_clearance + gap) * left, Eigen::Vector2d::Zero()};
       along_part = {config.retreat_distance * along, config.retreat_distance * along,
                     config.blocked_retreat_distance * along};
-      lines.push_back({person.position, left, true});
+      paths.push_back({person.position, config.path_horizon * person.velocity, false, distance});
       direction_sum += along / (1.0 + distance);
     } else {
       if (distance < 1e-6) continue;  // no direction to push in
@@ -75,7 +79,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
       lateral[0] = lateral[1] = std::max(0.0, config.goal_clearance - distance) * away;
       lateral[2] = Eigen::Vector2d::Zero();
       along_part = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), config.blocked_retreat_distance * away};
-      lines.push_back({person.position, Eigen::Vector2d::Zero(), false});
+      paths.push_back({person.position, Eigen::Vector2d::Zero(), false, distance});
     }
     const double w = 1.0 / (1.0 + distance);
     for (int i = 0; i < 3; ++i) {
@@ -85,6 +89,13 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     weight += w;
   }
   if (weight == 0.0) return {robot, GoalRule::kNoPeople};
+  // The nearest oncoming person's heading is known best and they pass first: their whole path counts,
+  // so that a corridor too narrow to let them by is retreated from while they are still
+  // further away than their swept footprint reaches (after that the robot stands in it).
+  PathAhead* nearest = nullptr;
+  for (PathAhead& path : paths)
+    if (path.ahead != Eigen::Vector2d::Zero() && (!nearest || path.distance < nearest->distance)) nearest = &path;
+  if (nearest) nearest->ray = true;
   // A side step keeps the previous goal's place along the people's motion: recomputed from the
   // robot each cycle, the step back would recede as the robot walks to it, and the robot would
   // back away in front of the people instead of letting them pass.
@@ -94,34 +105,35 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
                         (previous->rule == GoalRule::kBeside || previous->rule == GoalRule::kMirrorSide ||
                          previous->rule == GoalRule::kSideAsRoomAllows);
   const Eigen::Vector2d anchor = anchored ? previous->position : Eigen::Vector2d::Zero();
-  const auto goal_of = [&](int variant, double scale) -> Eigen::Vector2d {
+  // A side step at the anchor's place along the motion (keep_place), or placed from the robot.
+  const auto goal_of = [&](int variant, double scale, bool keep_place) -> Eigen::Vector2d {
     const Eigen::Vector2d goal = robot + (scale * lateral_sum[variant] + along_sum[variant]) / weight;
-    if (variant == 2 || !anchored) return goal;
+    if (variant == 2 || !anchored || !keep_place) return goal;
     return goal + (anchor - goal).dot(direction) * direction;
   };
   // The side tried first: the one the robot is on, or the one of the previous goal.
   int first = 0;
-  if (anchored && (goal_of(1, 1.0) - anchor).squaredNorm() < (goal_of(0, 1.0) - anchor).squaredNorm())
+  if (anchored && (goal_of(1, 1.0, true) - anchor).squaredNorm() < (goal_of(0, 1.0, true) - anchor).squaredNorm())
     first = 1;
   const auto rule_of = [](int variant) { return variant == 0 ? GoalRule::kBeside : GoalRule::kMirrorSide; };
-  // The longest reachable shortened side step on one side, if it clears every path line by
-  // min_side_clearance, with that gap.
+  // The longest reachable shortened side step on one side, if it clears every person's path
+  // ahead by min_side_clearance, with that gap.
   const auto least_gap = [&](const Eigen::Vector2d& x) {
     double gap = std::numeric_limits<double>::infinity();
-    for (const PathLine& line : lines) gap = std::min(gap, line.gap(x));
+    for (const PathAhead& path : paths) gap = std::min(gap, path.gap(x));
     return gap;
   };
   struct Shortened {
     Eigen::Vector2d goal;
     double gap;
   };
-  const auto shortened = [&](int variant) -> std::optional<Shortened> {
+  const auto shortened = [&](int variant, bool keep_place) -> std::optional<Shortened> {
     constexpr int kScaleSteps = 40;
     // On its own side (variant 0) the robot may also keep its lateral place or give some back
     // (scale <= 0) when it already stands further out than the wall's barrier allows a goal.
     const int lowest = variant == 0 ? -kScaleSteps / 2 : 1;
     for (int k = kScaleSteps - 1; k >= lowest; --k) {
-      const Eigen::Vector2d goal = goal_of(variant, static_cast<double>(k) / kScaleSteps);
+      const Eigen::Vector2d goal = goal_of(variant, static_cast<double>(k) / kScaleSteps, keep_place);
       const double gap = least_gap(goal);
       if (gap < config.min_side_clearance) break;  // shorter steps on this side only come closer to the paths
       if (reachable(goal)) return Shortened{goal, gap};
@@ -133,21 +145,26 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     // other side. Trying both full steps first flipped the side whenever the robot stood near
     // a person's path line, where the full step on its side was reachable one cycle and not the
     // next (the way out of the swept footprint just within max_escape), and the robot dithered
-    // between the two sides instead of stepping out.
-    for (const int variant : {first, 1 - first}) {
-      if (const Eigen::Vector2d goal = goal_of(variant, 1.0); reachable(goal)) return {goal, rule_of(variant)};
-      if (const std::optional<Shortened> step = shortened(variant)) return {step->goal, GoalRule::kSideAsRoomAllows};
-    }
+    // between the two sides instead of stepping out. On each side the kept place first, then
+    // the place from the robot: a robot still inside a footprint's infeasible band may only
+    // leave it straight out (max_escape), and the kept place can lie too far back for that.
+    for (const int variant : {first, 1 - first})
+      for (const bool keep_place : {true, false}) {
+        if (const Eigen::Vector2d goal = goal_of(variant, 1.0, keep_place); reachable(goal))
+          return {goal, rule_of(variant)};
+        if (const std::optional<Shortened> step = shortened(variant, keep_place))
+          return {step->goal, GoalRule::kSideAsRoomAllows};
+      }
   } else {
     for (const int variant : {first, 1 - first})
-      if (const Eigen::Vector2d goal = goal_of(variant, 1.0); reachable(goal)) return {goal, rule_of(variant)};
+      if (const Eigen::Vector2d goal = goal_of(variant, 1.0, false); reachable(goal)) return {goal, rule_of(variant)};
     // Neither full step: the side with the wider gap wins (the robot's own side on a tie).
-    std::optional<Shortened> best = shortened(first);
-    if (const std::optional<Shortened> other = shortened(1 - first); other && (!best || other->gap > best->gap))
+    std::optional<Shortened> best = shortened(first, false);
+    if (const std::optional<Shortened> other = shortened(1 - first, false); other && (!best || other->gap > best->gap))
       best = other;
     if (best) return {best->goal, GoalRule::kSideAsRoomAllows};
   }
-  if (const Eigen::Vector2d goal = goal_of(2, 1.0); reachable(goal)) return {goal, GoalRule::kRetreat};
+  if (const Eigen::Vector2d goal = goal_of(2, 1.0, false); reachable(goal)) return {goal, GoalRule::kRetreat};
   return {robot, GoalRule::kUnreachable};
 }
 

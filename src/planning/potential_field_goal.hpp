@@ -17,7 +17,8 @@
 // at most max_potential, with a clear straight path (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
 // side). If neither is, the side step is shortened to the farthest reachable one on either side
 // (in a corridor: to the wall, the paper's Fig. 6, where the person passes the robot) as long
-// as it still takes the robot min_side_clearance from every oncoming path line (on its own side
+// as it still takes the robot min_side_clearance from the nearest oncoming person's path line,
+// the stretch every other one walks in the next path_horizon, and every standing person (on its own side
 // the robot may also stay as far out as it is, or come back in a little); the side with
 // more room wins. The side sticks: given the previous cycle's goal, the side nearer it is tried
 // first (full, then shortened), so that a robot near a person's path line, or between two sides
@@ -55,6 +56,12 @@ struct AvoidanceGoalConfig {
   /// 0.2 m, which people passing in a corridor accept (and they swerve a little, which the
   /// 0.5 m personal space then asks of them). Less room than this: retreat instead.
   double min_side_clearance = 0.6;
+  /// How much of an oncoming person's path min_side_clearance is measured against, except for
+  /// the nearest person's, which counts whole: the stretch they walk in this time, the local
+  /// costmap's sweep_time. Against the whole line, a second person 9 m away whose heading was
+  /// off by a degree ruled out the side step at the wall that the first one left room for, and
+  /// the robot backed down the corridor ahead of them instead.
+  double path_horizon = 5.0;
   /// The goal must lie where the static obstacles' U_rep is at most this, out of the steep band
   /// in front of a wall (it rises to the infeasible threshold within 0.06 m there): a goal in
   /// that band would pull the avoidance point to a place that equation 8 then scores badly.
@@ -70,6 +77,7 @@ struct AvoidanceGoalConfig {
     v("side_tie", side_tie, "within this of a person's path the robot steps to its own right, m");
     v("min_side_clearance", min_side_clearance,
       "a side step shortened to the room there is must still reach this far from every oncoming path, m");
+    v("path_horizon", path_horizon, "min_side_clearance counts the stretch of path a person walks in this time, s");
     v("max_potential", max_potential, "the goal lies where the static obstacles' U_rep is at most this");
   }
 };

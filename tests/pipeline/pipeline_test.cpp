@@ -84,6 +84,9 @@ TEST(Pipeline, ProactiveStandingRobotStepsAsideFromAPersonComingHeadOn) {
   ASSERT_TRUE(avoided);
   EXPECT_TRUE(p.diagnostics().risk);
   ASSERT_TRUE(p.diagnostics().avoidance);
+  // x_g is the side step of the goal rule, and the diagnostics say so (the report shows it).
+  EXPECT_EQ(p.diagnostics().field_goal.rule, planning::GoalRule::kBeside)
+      << planning::to_string(p.diagnostics().field_goal.rule);
   ASSERT_TRUE(p.diagnostics().time_to_conflict);
   EXPECT_GT(*p.diagnostics().time_to_conflict, 1.5);  // the reaction margin
   // Out of the person's path (y = 0) by more than the safety radius, or well back from them.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -195,6 +196,41 @@ TEST_F(GoalRuleTest, AnEncounterKeepsItsSideWhenOnlyAShorterStepFitsThere) {
   const AvoidanceGoal fresh = place_avoidance_goal({0.0, 0.0}, people, {}, reachable, std::nullopt);
   EXPECT_EQ(fresh.rule, GoalRule::kBeside);
   EXPECT_NEAR(fresh.position.y(), -1.5, 1e-9);
+}
+
+TEST_F(GoalRuleTest, AFarPersonsHeadingDoesNotRuleOutTheStepToTheWall) {
+  // In a 2.2 m corridor the robot can stand at |y| <= 0.76; the nearest person walks the centre
+  // line and leaves room there. A second person 11 m away walks toward the robot's wall by 1.2
+  // degrees: their whole line would pass 0.52 m from the goal, their next 5 s of walking ends
+  // 5 m short of it. Measured against the whole line, that ruled out the side step and the
+  // robot retreated down the corridor. (The other side is out of reach: the way there crosses
+  // the nearest person's footprint.)
+  const auto reachable = [](const Eigen::Vector2d& x) { return x.y() >= -0.76 && x.y() <= 0.0; };
+  const double heading = -1.2 * std::numbers::pi / 180.0;
+  const std::vector<PredictedPerson> people = {
+      {1, {4.0, 0.0}, {-1.3, 0.0}},
+      {2, {11.0, 0.0}, {-1.3 * std::cos(heading), 1.3 * std::sin(heading)}}};
+  const AvoidanceGoal goal = place_avoidance_goal({0.0, -0.5}, people, {}, reachable);
+  EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows) << to_string(goal.rule);
+  EXPECT_LT(goal.position.y(), -0.7);
+  // Counted over a horizon that reaches the robot, the far person's path leaves too little room.
+  AvoidanceGoalConfig whole_line;
+  whole_line.path_horizon = 20.0;
+  EXPECT_EQ(place_avoidance_goal({0.0, -0.5}, people, whole_line, reachable).rule, GoalRule::kRetreat);
+}
+
+TEST_F(GoalRuleTest, AKeptPlaceOutOfReachFallsBackToAStepFromTheRobot) {
+  // The encounter's goal lies 1.1 m back, and from where the robot stands now only a goal
+  // within 0.8 m is reachable (a footprint that reached the robot can only be left straight
+  // out). The robot steps out from where it is, on the same side, instead of giving up.
+  const std::vector<PredictedPerson> people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const Eigen::Vector2d robot(0.0, -0.3);
+  const auto reachable = [&](const Eigen::Vector2d& x) { return (x - robot).norm() <= 0.8 && x.y() >= -1.0; };
+  const AvoidanceGoal previous{{-1.1, -0.9}, GoalRule::kSideAsRoomAllows};
+  const AvoidanceGoal goal = place_avoidance_goal(robot, people, {}, reachable, previous);
+  EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows) << to_string(goal.rule);
+  EXPECT_LT(goal.position.y(), -0.6);  // the same side, min_side_clearance from the path
+  EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // retreat_distance back from the robot
 }
 
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
