@@ -3,8 +3,10 @@
 # flow. Replayed people follow their recorded paths and do not react to the robot, so this
 # scenario measures safety (collisions, clearance) and task, not disturbance. The recording
 # covers x = -0.5 to 15.2 here, and the robot's route reaches beyond it at both ends: people
-# walk into the recording for 5 s before their first sample and out of it for 5 s after their
-# last (walk_in, walk_out), so that none appears next to the robot. The recording's
+# walk into the recording for 10 s before their first sample and out of it for 5 s after their
+# last (walk_in, walk_out), so that none appears next to the robot. With 5 s of walking in,
+# people entering behind the robot while it waited near its start appeared 4-9 m from it,
+# inside the LiDAR's ~10 m detection range, and full perception tracked them at under 3 m. The recording's
 # walking direction (its +y) becomes +x here, and the sidewalk's centre line y = 0.
 # The street scene is built around where the recorded people walk: the shop fronts' face at
 # y = 4.2 with recessed doorways, lamp posts along the kerb at y = -4; in this window, under the
@@ -43,4 +45,4 @@ sensor: {model: mid360}
 humans:
   - {replay: ../../shared/data/pedestrians/zara01/obsmat.txt, frame_period: 0.04, rotation: -1.5707963,
      offset: [-5.5, -1.6], window: [106.0, 141.0],
-     walk_in: 5.0, walk_out: 5.0}
+     walk_in: 10.0, walk_out: 5.0}
