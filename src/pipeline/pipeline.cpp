@@ -190,10 +190,7 @@ void Pipeline::record_came_from(const Pose2& robot) {
 void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                                       behavior::BehaviorInput& input) {
   field_.compute(local_costmap_, people, previous_field_goal_);
-  // A cycle in which no goal is reachable keeps the last one as the reference for the next: it
-  // has no side and no place of its own, and forgetting the side step's place would set the next
-  // one back by retreat_distance again, so the robot would creep down the corridor.
-  if (field_.goal().rule != planning::GoalRule::kUnreachable) previous_field_goal_ = field_.goal();
+  previous_field_goal_ = planning::previous_for_next_cycle(previous_field_goal_, field_.goal());
   planning::AvoidanceRequest request;
   request.robot = robot.t;
   request.previous_point = previous_avoidance_point_;

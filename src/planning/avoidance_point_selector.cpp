@@ -122,8 +122,7 @@ void AvoidancePointSelector::sample_tree(const LocalCostmap& costmap, const Pote
   }
 }
 
-void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const PotentialField& field,
-                                      const AvoidanceRequest& request, AvoidanceChoice& choice) const {
+void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const {
   const Eigen::Vector2d robot = request.robot;
   std::ostringstream why;
   why << "no feasible avoidance point (" << choice.rejected_infeasible << " samples infeasible, "
@@ -135,36 +134,24 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
     choice.message = "robot position not finite: staying";
     return;
   }
-  struct Option {
-    AvoidanceOutcome outcome;
-    std::vector<Eigen::Vector2d> path;
-    std::string what;
-    double room;  ///< d_p at the end: distance to the people's swept footprints
-  };
-  std::vector<Option> options;
-  // A way that ends where the robot does not fit beside a wall, and nearer one than it stands
-  // now, is no way out (straight away from the people in a corridor points into the wall).
-  const double wall_room = std::min(field.min_static_clearance(), costmap.static_field().distance(robot));
-  const auto add = [&](AvoidanceOutcome outcome, std::vector<Eigen::Vector2d> path, std::string what) {
-    if (path.size() > 1 && costmap.static_field().distance(path.back()) < wall_room) return;
-    const double room = costmap.people_field().distance(path.back());
-    options.push_back({outcome, std::move(path), std::move(what), room});
-  };
   // Back along the robot's recent positions, newest first, for fallback_distance.
   double left = config_.fallback_distance;
-  std::vector<Eigen::Vector2d> back = {robot};
+  std::vector<Eigen::Vector2d> path = {robot};
   for (auto it = request.came_from.rbegin(); it != request.came_from.rend() && left > 0.0; ++it) {
     if (!it->allFinite()) continue;
-    const Eigen::Vector2d step = *it - back.back();
+    const Eigen::Vector2d step = *it - path.back();
     const double length = step.norm();
     if (length < 1e-9) continue;
-    back.push_back(length <= left ? *it : Eigen::Vector2d(back.back() + (left / length) * step));
+    path.push_back(length <= left ? *it : Eigen::Vector2d(path.back() + (left / length) * step));
     left -= length;
   }
-  if (back.size() > 1) {
-    std::ostringstream what;
-    what << "retreating " << (config_.fallback_distance - std::max(0.0, left)) << " m along the way the robot came";
-    add(AvoidanceOutcome::kFallbackRetreatAlongPath, std::move(back), what.str());
+  if (path.size() > 1) {
+    choice.outcome = AvoidanceOutcome::kFallbackRetreatAlongPath;
+    choice.path = path;
+    choice.point = path.back();
+    why << ": retreating " << (config_.fallback_distance - std::max(0.0, left)) << " m along the way the robot came";
+    choice.message = why.str();
+    return;
   }
   // Away from the people, nearest weighted most.
   Eigen::Vector2d away = Eigen::Vector2d::Zero();
@@ -175,25 +162,17 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
     if (d > 1e-6) away += e / (d * (1.0 + d));
   }
   if (away.norm() > 1e-9) {
-    std::ostringstream what;
-    what << "retreating " << config_.fallback_distance << " m away from the people";
-    add(AvoidanceOutcome::kFallbackAwayFromPeople, {robot, robot + config_.fallback_distance * away.normalized()},
-        what.str());
+    choice.outcome = AvoidanceOutcome::kFallbackAwayFromPeople;
+    choice.point = robot + config_.fallback_distance * away.normalized();
+    choice.path = {robot, choice.point};
+    why << ": retreating " << config_.fallback_distance << " m away from the people";
+    choice.message = why.str();
+    return;
   }
-  add(AvoidanceOutcome::kFallbackStay, {robot}, "staying");
-  // The option that ends furthest from the people's swept footprints, in the order above on a
-  // tie (in a corridor with someone coming, all three lie in their footprint and the robot backs
-  // away the way it came). The way the robot came may lead into the path of someone it has
-  // just let pass, and in a crowd it did: retreating there walked the robot into a fast walker.
-  const Option* best = &options.front();
-  for (const Option& o : options)
-    if (o.room > best->room) best = &o;
-  choice.outcome = best->outcome;
-  choice.path = best->path;
-  choice.point = best->path.back();
-  why << ": " << best->what;
-  if (best != &options.front()) why << " (the other ways end nearer a person's path)";
-  else if (options.size() == 1) why << " (no other way ends clear of the walls)";
+  choice.outcome = AvoidanceOutcome::kFallbackStay;
+  choice.point = robot;
+  choice.path = {robot};
+  why << ", no past path and nobody to move away from: staying";
   choice.message = why.str();
 }
 
@@ -201,7 +180,7 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
                                                const AvoidanceRequest& request) const {
   AvoidanceChoice choice;
   if (!request.robot.allFinite()) {
-    fall_back(costmap, field, request, choice);
+    fall_back(request, choice);
     return choice;
   }
   if (field.feasible(request.robot)) choice.candidates.push_back(score(costmap, field, request, request.robot, 0.0));
@@ -218,7 +197,7 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
     sample_direct(costmap, field, request, choice);
   }
   if (choice.candidates.empty()) {
-    fall_back(costmap, field, request, choice);
+    fall_back(request, choice);
     return choice;
   }
   const auto best = std::max_element(choice.candidates.begin(), choice.candidates.end(),

@@ -28,9 +28,8 @@
 // samples land beyond the walls).
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
-// fallback_distance along the way the robot came (its recent positions), or straight away from
-// the people, or stays where it is, whichever ends furthest from the people's swept footprints
-// (d_p), in that order on a tie; a way that ends too close to a wall for the robot is left out.
+// fallback_distance along the way the robot came (its recent positions), or, without those,
+// straight away from the people, or, with neither, stays where it is.
 //
 // Sampling is deterministic: every call draws from a fresh Rng seeded with `seed`.
 
@@ -142,8 +141,7 @@ class AvoidancePointSelector {
                      AvoidanceChoice& choice) const;
   void sample_tree(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
                    AvoidanceChoice& choice) const;
-  void fall_back(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
-                 AvoidanceChoice& choice) const;
+  void fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const;
 
   AvoidancePointConfig config_;
 };

@@ -168,4 +168,9 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   return {robot, GoalRule::kUnreachable};
 }
 
+std::optional<AvoidanceGoal> previous_for_next_cycle(const std::optional<AvoidanceGoal>& previous,
+                                                     const AvoidanceGoal& placed) {
+  return placed.rule == GoalRule::kUnreachable ? previous : std::optional<AvoidanceGoal>(placed);
+}
+
 }  // namespace stepaside::planning

@@ -108,4 +108,11 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
                                    const std::function<bool(const Eigen::Vector2d&)>& reachable,
                                    const std::optional<AvoidanceGoal>& previous = std::nullopt);
 
+/// What to pass as `previous` in the next cycle of the same encounter: the goal just placed,
+/// unless nothing was reachable. A goal at the robot has no side and no place of its own, and
+/// forgetting the last side step's place would set the next one back by retreat_distance, so
+/// that the robot crept down a corridor one unreachable cycle at a time.
+std::optional<AvoidanceGoal> previous_for_next_cycle(const std::optional<AvoidanceGoal>& previous,
+                                                     const AvoidanceGoal& placed);
+
 }  // namespace stepaside::planning

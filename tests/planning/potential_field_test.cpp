@@ -233,6 +233,28 @@ TEST_F(GoalRuleTest, AKeptPlaceOutOfReachFallsBackToAStepFromTheRobot) {
   EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // retreat_distance back from the robot
 }
 
+TEST_F(GoalRuleTest, ACycleWithNothingReachableDoesNotSetTheSideStepBack) {
+  const std::vector<PredictedPerson> people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const auto anything = [](const Eigen::Vector2d&) { return true; };
+  const auto nothing = [](const Eigen::Vector2d&) { return false; };
+  std::optional<AvoidanceGoal> previous;
+  const AvoidanceGoal first = place_avoidance_goal({0.0, 0.0}, people, {}, anything, previous);
+  ASSERT_EQ(first.rule, GoalRule::kBeside);
+  ASSERT_NEAR(first.position.x(), -0.5, 1e-9);
+  previous = previous_for_next_cycle(previous, first);
+  // One cycle finds nothing reachable: the goal is the robot, and the side step is kept.
+  const AvoidanceGoal stuck = place_avoidance_goal({-0.2, -0.5}, people, {}, nothing, previous);
+  ASSERT_EQ(stuck.rule, GoalRule::kUnreachable);
+  previous = previous_for_next_cycle(previous, stuck);
+  ASSERT_TRUE(previous);
+  EXPECT_EQ(previous->rule, GoalRule::kBeside);
+  // The next cycle's side step keeps the first one's place along the motion, instead of stepping
+  // back another retreat_distance from where the robot now is.
+  const AvoidanceGoal next = place_avoidance_goal({-0.3, -0.9}, people, {}, anything, previous);
+  EXPECT_NEAR(next.position.x(), -0.5, 1e-9) << to_string(next.rule);
+  EXPECT_NEAR(place_avoidance_goal({-0.3, -0.9}, people, {}, anything, stuck).position.x(), -0.8, 1e-9);
+}
+
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
   const AvoidanceGoal away = place({{1, {0.5, 0.0}, {0.0, 0.0}}});
   EXPECT_EQ(away.rule, GoalRule::kBeside);
