@@ -89,9 +89,9 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     weight += w;
   }
   if (weight == 0.0) return {robot, GoalRule::kNoPeople};
-  // The nearest oncoming person's heading is known best and they pass first: their whole path counts,
-  // so that a corridor too narrow to let them by is retreated from while they are still
-  // further away than their swept footprint reaches (after that the robot stands in it).
+  // The nearest oncoming person's heading is known best and they pass first: their whole path
+  // counts, so that a corridor too narrow to let them by is retreated from while they are
+  // still further away than their swept footprint reaches (after that the robot stands in it).
   PathAhead* nearest = nullptr;
   for (PathAhead& path : paths)
     if (path.ahead != Eigen::Vector2d::Zero() && (!nearest || path.distance < nearest->distance)) nearest = &path;

@@ -18,14 +18,16 @@
 // side). If neither is, the side step is shortened to the farthest reachable one on either side
 // (in a corridor: to the wall, the paper's Fig. 6, where the person passes the robot) as long
 // as it still takes the robot min_side_clearance from the nearest oncoming person's path line,
-// the stretch every other one walks in the next path_horizon, and every standing person (on its own side
-// the robot may also stay as far out as it is, or come back in a little); the side with
+// from the stretch every other one walks in the next path_horizon, and from every standing
+// person (on its own side the robot may also stay as far out as it is, or come back in a
+// little); the side with
 // more room wins. The side sticks: given the previous cycle's goal, the side nearer it is tried
 // first (full, then shortened), so that a robot near a person's path line, or between two sides
 // of equal room, does not flip its step from one cycle to the next; and a side step keeps the
 // previous goal's place along the people's motion (recomputed from the robot each cycle, the
-// step back would recede as the robot walks to it). Only when no side has that much room (a corridor too narrow to step aside)
-// does the goal become a pure retreat of blocked_retreat_distance along the people's mean
+// step back would recede as the robot walks to it), unless that place is out of reach, when the
+// same side is tried again placed from the robot. Only when no side has that much room (a
+// corridor too narrow to step aside) does the goal become a pure retreat of blocked_retreat_distance along the people's mean
 // direction, and if nothing is reachable the robot's own position, so that the repulsive field
 // alone shapes the choice.
 
@@ -77,7 +79,8 @@ struct AvoidanceGoalConfig {
     v("side_tie", side_tie, "within this of a person's path the robot steps to its own right, m");
     v("min_side_clearance", min_side_clearance,
       "a side step shortened to the room there is must still reach this far from every oncoming path, m");
-    v("path_horizon", path_horizon, "min_side_clearance counts the stretch of path a person walks in this time, s");
+    v("path_horizon", path_horizon,
+      "min_side_clearance counts the stretch of path a person walks in this time (the nearest person's whole path), s");
     v("max_potential", max_potential, "the goal lies where the static obstacles' U_rep is at most this");
   }
 };
