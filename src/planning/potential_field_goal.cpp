@@ -24,17 +24,16 @@ const char* to_string(GoalRule rule) {
 
 namespace {
 
-// How a person sees a goal: its distance from the path they walk, from `from` along `ahead`
-// (the whole ray when `ray`, else only up to from + ahead); a standing person has ahead = 0.
+// How a person sees a goal: its distance from the path they walk from `from` along the unit
+// `along` (zero for a standing person), for `length` (the whole ray when `ray`).
 struct PathAhead {
-  Eigen::Vector2d from, ahead;
+  Eigen::Vector2d from, along;
+  double length = 0.0;
   bool ray = false;
   double distance = 0.0;  ///< of the person from the robot
   double gap(const Eigen::Vector2d& x) const {
-    const double length2 = ahead.squaredNorm();
-    if (length2 == 0.0) return (x - from).norm();
-    const double u = std::max(0.0, (x - from).dot(ahead) / length2);
-    return (x - (from + (ray ? u : std::min(u, 1.0)) * ahead)).norm();
+    const double u = std::max(0.0, (x - from).dot(along));
+    return (x - (from + (ray ? u : std::min(u, length)) * along)).norm();
   }
 };
 
@@ -71,7 +70,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
                  -side * (config.goal_clearance + gap) * left, Eigen::Vector2d::Zero()};
       along_part = {config.retreat_distance * along, config.retreat_distance * along,
                     config.blocked_retreat_distance * along};
-      paths.push_back({person.position, config.path_horizon * person.velocity, false, distance});
+      paths.push_back({person.position, along, config.path_horizon * speed, false, distance});
       direction_sum += along / (1.0 + distance);
     } else {
       if (distance < 1e-6) continue;  // no direction to push in
@@ -79,7 +78,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
       lateral[0] = lateral[1] = std::max(0.0, config.goal_clearance - distance) * away;
       lateral[2] = Eigen::Vector2d::Zero();
       along_part = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), config.blocked_retreat_distance * away};
-      paths.push_back({person.position, Eigen::Vector2d::Zero(), false, distance});
+      paths.push_back({person.position, Eigen::Vector2d::Zero(), 0.0, false, distance});
     }
     const double w = 1.0 / (1.0 + distance);
     for (int i = 0; i < 3; ++i) {
@@ -94,7 +93,7 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
   // still further away than their swept footprint reaches (after that the robot stands in it).
   PathAhead* nearest = nullptr;
   for (PathAhead& path : paths)
-    if (path.ahead != Eigen::Vector2d::Zero() && (!nearest || path.distance < nearest->distance)) nearest = &path;
+    if (path.along != Eigen::Vector2d::Zero() && (!nearest || path.distance < nearest->distance)) nearest = &path;
   if (nearest) nearest->ray = true;
   // A side step keeps the previous goal's place along the people's motion: recomputed from the
   // robot each cycle, the step back would recede as the robot walks to it, and the robot would

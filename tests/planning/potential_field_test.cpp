@@ -217,6 +217,13 @@ TEST_F(GoalRuleTest, AFarPersonsHeadingDoesNotRuleOutTheStepToTheWall) {
   AvoidanceGoalConfig whole_line;
   whole_line.path_horizon = 20.0;
   EXPECT_EQ(place_avoidance_goal({0.0, -0.5}, people, whole_line, reachable).rule, GoalRule::kRetreat);
+  // With no horizon at all the nearest person's line still counts whole: in a 1 m corridor the
+  // robot retreats from someone 8 m away instead of stepping 0.5 m aside into their path.
+  AvoidanceGoalConfig no_horizon;
+  no_horizon.path_horizon = 0.0;
+  const auto narrow = [](const Eigen::Vector2d& x) { return std::abs(x.y()) <= 0.5; };
+  const std::vector<PredictedPerson> one = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
+  EXPECT_EQ(place_avoidance_goal({0.0, 0.0}, one, no_horizon, narrow).rule, GoalRule::kRetreat);
 }
 
 TEST_F(GoalRuleTest, AKeptPlaceOutOfReachFallsBackToAStepFromTheRobot) {
