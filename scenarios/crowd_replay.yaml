@@ -13,7 +13,8 @@
 # suite's offsets, no person comes within 0.3 m of either. Without them the LiDAR would see
 # only floor and people, and no odometry could tell where the robot is. The window starts when
 # the nearest person is 10 m from the robot (7 m under the suite's time shifts): the robot's
-# perception starts with an empty map and needs a second or two before it sees anyone.
+# perception starts with an empty map and needs a second or two before it sees anyone (with
+# full perception the robot stands for those, pipeline.perception_warm_up, docs/pipeline.md).
 # Needs the shared data folder next to the checkout: without it the scenario does not load
 # (and `stepaside bench` skips it with a message).
 name: crowd_replay

@@ -11,11 +11,13 @@
 // has reached its end, or until a newer frame arrives (the IMU fell silent; the odometry
 // bridges the gap and the Pipeline's watchdog stops the robot on the stale IMU anyway).
 //
-// Until the odometry has a pose (a static period, or set_initial_pose) and after a frame that
-// failed its health checks, stop_reason() says why and the robot stands.
+// Until the odometry has a pose (a static period, or set_initial_pose), for perception_warm_up
+// after that while the free-space test learns what is free, and after a frame that failed its
+// health checks, stop_reason() says why and the robot stands.
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,6 +81,8 @@ class FullPerception final : public PerceptionFrontEnd {
   perception::PerceptionStep step_;
   Pose3 T_base_imu_;
   double reach_, min_height_, max_height_;
+  double warm_up_;
+  Time first_pose_ = std::numeric_limits<double>::quiet_NaN();  ///< end of the first tracked frame
 
   std::deque<ImuSample> imu_;      ///< received, not yet given to the odometry
   std::deque<PointFrame> frames_;  ///< received, waiting for the IMU to cover them

@@ -58,6 +58,9 @@ void validate(const PipelineConfig& c) {
     throw std::invalid_argument(
         fmt::format("pipeline: strategy must be proactive, conventional or orca (got '{}')", c.strategy));
   require_positive(c.sensor_timeout, "sensor_timeout");
+  if (!std::isfinite(c.perception_warm_up) || c.perception_warm_up < 0.0)
+    throw std::invalid_argument(
+        fmt::format("pipeline: perception_warm_up must be finite and >= 0 (got {})", c.perception_warm_up));
   require_positive(c.track_timeout, "track_timeout");
   require_positive(c.replan_period, "replan_period");
   require_positive(c.nominal_speed, "nominal_speed");
@@ -306,6 +309,8 @@ Command Pipeline::step(Time t) {
   update_tracks(t);
   diagnostics_.timings.perception = perception_->perception_ms() + ms_since(stage);
 
+  // The pose is reported while the robot stands, too (a warming-up perception has one).
+  if (!perception_->trajectory().empty()) diagnostics_.robot = planar(perception_->trajectory().back().pose);
   std::optional<std::string> stop = watchdog_.stale(t);
   if (!stop && !perception_->stop_reason().empty()) stop = perception_->stop_reason();
   if (!stop && perception_->trajectory().empty()) stop = "no pose yet: stopped";
@@ -315,8 +320,7 @@ Command Pipeline::step(Time t) {
     diagnostics_.timings.total = ms_since(start);
     return {};
   }
-  const Pose2 robot = planar(perception_->trajectory().back().pose);
-  diagnostics_.robot = robot;
+  const Pose2 robot = diagnostics_.robot;
   record_came_from(robot);
 
   // Prediction and the conflict test.

@@ -71,7 +71,12 @@ TEST(FullPerception, TracksThePersonWalkingAtTheStandingRobotWithOneIdAndKeepsTh
     for (const ImuSample& s : d.imu) EXPECT_TRUE(fp.push_imu(s));
     for (const PointFrame& f : d.lidar_frames) EXPECT_TRUE(fp.push_points(f));
     fp.update(d.time);
-    ASSERT_TRUE(fp.stop_reason().empty()) << "at " << d.time << ": " << fp.stop_reason();
+    // The robot stands while the free-space test warms up (the first frame ends at 0.1 s),
+    // then goes.
+    if (d.time < PipelineConfig{}.perception_warm_up)
+      ASSERT_NE(fp.stop_reason().find("perception warming up"), std::string::npos) << "at " << d.time;
+    else if (d.time > PipelineConfig{}.perception_warm_up + 0.15)
+      ASSERT_TRUE(fp.stop_reason().empty()) << "at " << d.time << ": " << fp.stop_reason();
     ASSERT_FALSE(fp.trajectory().empty());
     const StampedPose& newest = fp.trajectory().back();
     worst_pose_error = std::max(worst_pose_error, (newest.pose.t - true_pose(d, newest.t).t).norm());
@@ -144,8 +149,13 @@ TEST(FullPerception, PipelineTracksThePersonVelocityAndStopsOnAStaleImu) {
   for (const sim::SensorData& d : rec.periods) {
     for (const ImuSample& s : d.imu) p.push_imu(s);
     for (const PointFrame& f : d.lidar_frames) p.push_points(f);
-    p.step(d.time);
-    EXPECT_TRUE(p.diagnostics().stop_reason.empty()) << "at " << d.time << ": " << p.diagnostics().stop_reason;
+    const Command c = p.step(d.time);
+    if (d.time < config.perception_warm_up) {
+      EXPECT_EQ(c.vx, 0.0);
+      EXPECT_NE(p.diagnostics().stop_reason.find("perception warming up"), std::string::npos) << "at " << d.time;
+    } else if (d.time > config.perception_warm_up + 0.15) {
+      EXPECT_TRUE(p.diagnostics().stop_reason.empty()) << "at " << d.time << ": " << p.diagnostics().stop_reason;
+    }
     EXPECT_LT((p.diagnostics().robot.t - rec.scenario.robot.start.t).norm(), 0.05);
     if (d.time < 4.0) continue;  // a second after confirmation
     ASSERT_EQ(p.diagnostics().tracks.size(), 1u) << "at " << d.time;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -135,6 +137,19 @@ TEST(Pipeline, RejectsAnUnknownStrategy) {
   PipelineConfig config;
   config.strategy = "bold";
   EXPECT_THROW(Pipeline{config}, std::invalid_argument);
+}
+
+TEST(Pipeline, RejectsAWarmUpThatIsNotATime) {
+  for (const double warm_up : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    PipelineConfig config;
+    config.perception_warm_up = warm_up;
+    try {
+      Pipeline p{config};
+      ADD_FAILURE() << warm_up << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("perception_warm_up"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
