@@ -104,11 +104,15 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
                         (previous->rule == GoalRule::kBeside || previous->rule == GoalRule::kMirrorSide ||
                          previous->rule == GoalRule::kSideAsRoomAllows);
   const Eigen::Vector2d anchor = anchored ? previous->position : Eigen::Vector2d::Zero();
-  // A side step at the anchor's place along the motion (keep_place), or placed from the robot.
+  // A side step at the anchor's place along the motion (keep_place), or placed from the robot:
+  // without an anchor with the step back, with one straight out from where the robot stands (a
+  // step back from the robot each time the kept place was out of reach walked the robot down
+  // the corridor's wall in front of the people: corridor_multi, full perception, seed 12).
   const auto goal_of = [&](int variant, double scale, bool keep_place) -> Eigen::Vector2d {
-    const Eigen::Vector2d goal = robot + (scale * lateral_sum[variant] + along_sum[variant]) / weight;
-    if (variant == 2 || !anchored || !keep_place) return goal;
-    return goal + (anchor - goal).dot(direction) * direction;
+    const Eigen::Vector2d lateral = robot + scale * lateral_sum[variant] / weight;
+    if (variant == 2 || !anchored) return lateral + along_sum[variant] / weight;
+    if (!keep_place) return lateral;
+    return lateral + (anchor - lateral).dot(direction) * direction;
   };
   // The side tried first: the one the robot is on, or the one of the previous goal.
   int first = 0;

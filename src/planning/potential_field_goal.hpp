@@ -26,7 +26,7 @@
 // of equal room, does not flip its step from one cycle to the next; and a side step keeps the
 // previous goal's place along the people's motion (recomputed from the robot each cycle, the
 // step back would recede as the robot walks to it), unless that place is out of reach, when the
-// same side is tried again placed from the robot. Only when no side has that much room (a
+// same side is tried again straight out from where the robot stands. Only when no side has that much room (a
 // corridor too narrow to step aside) does the goal become a pure retreat of blocked_retreat_distance along the people's mean
 // direction, and if nothing is reachable the robot's own position, so that the repulsive field
 // alone shapes the choice.

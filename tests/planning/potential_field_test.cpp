@@ -229,7 +229,8 @@ TEST_F(GoalRuleTest, AFarPersonsHeadingDoesNotRuleOutTheStepToTheWall) {
 TEST_F(GoalRuleTest, AKeptPlaceOutOfReachFallsBackToAStepFromTheRobot) {
   // The encounter's goal lies 1.1 m back, and from where the robot stands now only a goal
   // within 0.8 m is reachable (a footprint that reached the robot can only be left straight
-  // out). The robot steps out from where it is, on the same side, instead of giving up.
+  // out). The robot steps straight out from where it is, on the same side, instead of giving up
+  // (and not retreat_distance back from it: repeated each cycle, that walked it down the wall).
   const std::vector<PredictedPerson> people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
   const Eigen::Vector2d robot(0.0, -0.3);
   const auto reachable = [&](const Eigen::Vector2d& x) { return (x - robot).norm() <= 0.8 && x.y() >= -1.0; };
@@ -237,7 +238,7 @@ TEST_F(GoalRuleTest, AKeptPlaceOutOfReachFallsBackToAStepFromTheRobot) {
   const AvoidanceGoal goal = place_avoidance_goal(robot, people, {}, reachable, previous);
   EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows) << to_string(goal.rule);
   EXPECT_LT(goal.position.y(), -0.6);  // the same side, min_side_clearance from the path
-  EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // retreat_distance back from the robot
+  EXPECT_NEAR(goal.position.x(), 0.0, 1e-9);  // level with the robot
 }
 
 TEST_F(GoalRuleTest, ACycleWithNothingReachableDoesNotSetTheSideStepBack) {
