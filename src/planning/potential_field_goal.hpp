@@ -13,23 +13,22 @@
 // A standing or slow person pushes straight away from themselves to goal_clearance.
 // People are weighted by 1 / (1 + distance) and their offsets averaged, so the nearest dominates.
 //
-// The goal must be reachable: inside the map, feasible and where the static obstacles' U_rep is
-// at most max_potential, with a clear straight path (a callback decides). If the goal beside is not, the mirror side is tried (a wall on one
-// side). If neither is, the side step is shortened to the farthest reachable one on either side
-// (in a corridor: to the wall, the paper's Fig. 6, where the person passes the robot) as long
-// as it still takes the robot min_side_clearance from the nearest oncoming person's path line,
-// from the stretch every other one walks in the next path_horizon, and from every standing
-// person (on its own side the robot may also stay as far out as it is, or come back in a
-// little); the side with
-// more room wins. The side sticks: given the previous cycle's goal, the side nearer it is tried
-// first (full, then shortened), so that a robot near a person's path line, or between two sides
-// of equal room, does not flip its step from one cycle to the next; and a side step keeps the
-// previous goal's place along the people's motion (recomputed from the robot each cycle, the
-// step back would recede as the robot walks to it), unless that place is out of reach, when the
-// same side is tried again straight out from where the robot stands. Only when no side has that much room (a
-// corridor too narrow to step aside) does the goal become a pure retreat of blocked_retreat_distance along the people's mean
-// direction, and if nothing is reachable the robot's own position, so that the repulsive field
-// alone shapes the choice.
+// The goal must be reachable: inside the map, feasible and where the static obstacles' U_rep is at
+// most max_potential, with a clear straight path (a callback decides). If the goal beside is not,
+// the mirror side is tried (a wall on one side). If neither is, the side step is shortened to the
+// farthest reachable one on either side (in a corridor: to the wall, the paper's Fig. 6, where the
+// person passes the robot) as long as it still takes the robot min_side_clearance from the nearest
+// oncoming person's path line, from the stretch every other one walks in the next path_horizon, and
+// from every standing person (on its own side the robot may also stay as far out as it is, or come
+// back in a little); the side with more room wins. The side sticks: given the previous cycle's
+// goal, the side nearer it is tried first (full, then shortened), so that a robot near a person's
+// path line, or between two sides of equal room, does not flip its step from one cycle to the next;
+// and a side step keeps the previous goal's place along the people's motion (recomputed from the
+// robot each cycle, the step back would recede as the robot walks to it), unless that place is out
+// of reach, when the same side is tried again straight out from where the robot stands. Only when
+// no side has that much room (a corridor too narrow to step aside) does the goal become a pure
+// retreat of blocked_retreat_distance along the people's mean direction, and if nothing is
+// reachable the robot's own position, so that the repulsive field alone shapes the choice.
 
 #include <Eigen/Core>
 #include <functional>
