@@ -37,7 +37,7 @@ struct PipelineConfig {
   /// free-space test learns which space is free (a voxel is ever-free after
   /// detector.ever_free.burn_in_period frames, and the MID360's rosette takes several frames
   /// to cover its field of view). Driving off at once, the robot walked blind: in crowd_replay
-  /// people 8 m away at the start were first tracked 1.3-2.9 s later, 2-6 m away, and 7 of 60
+  /// people 8 m away at the start were first tracked 1.3-3.0 s later, 2-6 m away, and 7 of 60
   /// runs ended in contact with them. (On a real robot the odometry's static start does the
   /// same; a given initial pose skips it.) 0: no wait.
   double perception_warm_up = 2.0;  ///< s
