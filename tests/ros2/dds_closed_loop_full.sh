@@ -17,8 +17,11 @@ stop_node() { kill -INT "$node_pid" 2>/dev/null || true; wait "$node_pid" 2>/dev
 trap stop_node EXIT
 
 # Lockstep: a loaded machine slows the run instead of letting the robot outrun its controller.
+# 10 s more than the scenario's 45 s: without an initial pose the node stands through the
+# odometry's static period (0.5 s) and then the perception's warm-up (2 s), and with 45 s the
+# robot once ended 0.6 m short of its goal.
 "$bin" sim "$src/scenarios/corridor_single.yaml" --dds --lockstep --lidar-format livox_custom --stop-at-goal \
-  --domain "$domain" --out "$out" 2>&1 | tee "$out/sim.log"
+  --duration 55 --domain "$domain" --out "$out" 2>&1 | tee "$out/sim.log"
 stop_node
 trap - EXIT
 grep -v "node: goal (" "$out/node.log"
