@@ -390,7 +390,10 @@ nlohmann::json RunReportBuilder::avoidance_json(const planning::AvoidanceChoice&
   if (finite(choice.point)) j["point"] = {round_to(choice.point.x(), 0.01), round_to(choice.point.y(), 0.01)};
   if (finite(field_goal.position)) {
     j["goal"] = {round_to(field_goal.position.x(), 0.01), round_to(field_goal.position.y(), 0.01)};
-    j["goal_rule"] = planning::to_string(field_goal.rule);
+    std::string rule = planning::to_string(field_goal.rule);
+    if (field_goal.held_cycles > 0)
+      rule += " (kept for " + std::to_string(field_goal.held_cycles) + " cycles with its side out of reach)";
+    j["goal_rule"] = rule;
   }
   return j;
 }

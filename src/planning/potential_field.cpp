@@ -20,8 +20,9 @@ PotentialField::PotentialField(const PotentialFieldConfig& c) : config_(c) {
   if (!finite_at_least(g.goal_clearance, 0.0) || !finite_at_least(g.retreat_distance, 0.0) ||
       !finite_at_least(g.blocked_retreat_distance, 0.0) || !finite_at_least(g.min_speed, 0.0) ||
       !finite_at_least(g.side_tie, 0.0) || !finite_at_least(g.min_side_clearance, 0.0) ||
-      !finite_at_least(g.max_potential, 0.0) || !finite_at_least(g.path_horizon, 0.0))
-    throw std::invalid_argument("potential field: the goal's distances, speed and max_potential must be finite and >= 0");
+      !finite_at_least(g.max_potential, 0.0) || !finite_at_least(g.path_horizon, 0.0) || g.side_switch_cycles < 0)
+    throw std::invalid_argument(
+        "potential field: the goal's distances, speed and max_potential must be finite and >= 0, side_switch_cycles >= 0");
 }
 
 double PotentialField::min_clearance(double beta, double d0) const {

@@ -151,13 +151,18 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     // between the two sides instead of stepping out. On each side the kept place first, then
     // the place from the robot: a robot still inside a footprint's infeasible band may only
     // leave it straight out (max_escape), and the kept place can lie too far back for that.
-    for (const int variant : {first, 1 - first})
+    for (const int variant : {first, 1 - first}) {
       for (const bool keep_place : {true, false}) {
         if (const Eigen::Vector2d goal = goal_of(variant, 1.0, keep_place); reachable(goal))
           return {goal, rule_of(variant)};
         if (const std::optional<Shortened> step = shortened(variant, keep_place))
           return {step->goal, GoalRule::kSideAsRoomAllows};
       }
+      // The encounter's side is out of reach: keep its goal for a few cycles before giving it
+      // up, since its reach flickers with the person's estimated heading.
+      if (variant == first && previous->held_cycles + 1 < config.side_switch_cycles)
+        return {previous->position, previous->rule, previous->held_cycles + 1};
+    }
   } else {
     for (const int variant : {first, 1 - first})
       if (const Eigen::Vector2d goal = goal_of(variant, 1.0, false); reachable(goal)) return {goal, rule_of(variant)};

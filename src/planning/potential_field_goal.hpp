@@ -25,7 +25,9 @@
 // path line, or between two sides of equal room, does not flip its step from one cycle to the next;
 // and a side step keeps the previous goal's place along the people's motion (recomputed from the
 // robot each cycle, the step back would recede as the robot walks to it), unless that place is out
-// of reach, when the same side is tried again straight out from where the robot stands. Only when
+// of reach, when the same side is tried again straight out from where the robot stands; a side
+// out of reach is given up only after side_switch_cycles cycles in a row (the previous goal is
+// kept until then), as its reach flickers with the person's estimated heading. Only when
 // no side has that much room (a corridor too narrow to step aside) does the goal become a pure
 // retreat of blocked_retreat_distance along the people's mean direction, and if nothing is
 // reachable the robot's own position, so that the repulsive field alone shapes the choice.
@@ -67,6 +69,14 @@ struct AvoidanceGoalConfig {
   /// in front of a wall (it rises to the infeasible threshold within 0.06 m there): a goal in
   /// that band would pull the avoidance point to a place that equation 8 then scores badly.
   double max_potential = 5.0;
+  /// Control cycles in a row that the previous goal's side must be out of reach before the
+  /// encounter gives it up (for the other side or a retreat); until then the previous goal is
+  /// kept. By the wall of the 2.2 m corridor a side step clears the nearest person's line by
+  /// only 0.7-0.8 m, measured up to 9 m ahead of them, and a degree of heading noise moves
+  /// that by 0.15 m: with full perception the side flipped from one cycle to the next, 73 times
+  /// in 19 of 20 corridor_single runs (bench seeds 1-20; 31 with the hold). 5: half a second
+  /// at 10 Hz.
+  int side_switch_cycles = 5;
 
   template <class V>
   void visit(V& v) {
@@ -81,6 +91,8 @@ struct AvoidanceGoalConfig {
     v("path_horizon", path_horizon,
       "min_side_clearance counts the stretch of path a person walks in this time (the nearest person's whole path), s");
     v("max_potential", max_potential, "the goal lies where the static obstacles' U_rep is at most this");
+    v("side_switch_cycles", side_switch_cycles,
+      "cycles in a row the previous side step must be out of reach before the encounter gives up its side");
   }
 };
 
@@ -98,6 +110,9 @@ const char* to_string(GoalRule rule);
 struct AvoidanceGoal {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< x_g, m, map frame
   GoalRule rule = GoalRule::kNoPeople;
+  /// Cycles in a row this side step has been kept although its side was out of reach
+  /// (AvoidanceGoalConfig::side_switch_cycles).
+  int held_cycles = 0;
 };
 
 /// Places x_g by the rule of the file comment. `reachable(x)` says whether the robot can go

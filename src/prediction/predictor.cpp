@@ -10,6 +10,7 @@ namespace stepaside::prediction {
 const char* to_string(UpdateStatus status) {
   switch (status) {
     case UpdateStatus::kStarted: return "started";
+    case UpdateStatus::kReacquired: return "started from a recently dropped track";
     case UpdateStatus::kUpdated: return "updated";
     case UpdateStatus::kRejectedNotFinite: return "rejected: not finite";
     case UpdateStatus::kRejectedOutOfOrder: return "rejected: earlier than the track's last measurement";
@@ -28,6 +29,9 @@ Predictor::Predictor(const PredictorConfig& config) : config_(config) {
   if (!std::isfinite(config.horizon) || !(config.horizon >= 0.0) || !std::isfinite(config.horizon_step) ||
       !(config.horizon_step > 0.0))
     throw std::invalid_argument("prediction: horizon must be >= 0 and horizon_step > 0");
+  if (!std::isfinite(config.reacquire_time) || !(config.reacquire_time >= 0.0) ||
+      !std::isfinite(config.reacquire_gate) || !(config.reacquire_gate >= 0.0))
+    throw std::invalid_argument("prediction: reacquire_time and reacquire_gate must be finite and >= 0");
   default_measurement_covariance_ = m.measurement_noise * m.measurement_noise * Eigen::Matrix2d::Identity();
 }
 
@@ -41,6 +45,11 @@ UpdateStatus Predictor::update(TrackId id, Time t, const Eigen::Vector2d& positi
     return UpdateStatus::kRejectedBadCovariance;
   const auto it = tracks_.find(id);
   if (it == tracks_.end()) {
+    if (std::optional<ConstantVelocityEkf> lost = reacquire(t, position)) {
+      lost->update(t, position, R);
+      tracks_.emplace(id, std::move(*lost));
+      return UpdateStatus::kReacquired;
+    }
     tracks_.emplace(id, ConstantVelocityEkf(config_.motion, t, position, R));
     return UpdateStatus::kStarted;
   }
@@ -93,6 +102,30 @@ std::vector<PositionPrediction> Predictor::predict_horizon(TrackId id, Time t_no
   return samples;
 }
 
-bool Predictor::drop(TrackId id) { return tracks_.erase(id) > 0; }
+std::optional<ConstantVelocityEkf> Predictor::reacquire(Time t, const Eigen::Vector2d& position) {
+  std::erase_if(lost_, [&](const auto& lost) { return t - lost.second.time() > config_.reacquire_time; });
+  auto best = lost_.end();
+  double best_distance = config_.reacquire_gate;
+  for (auto it = lost_.begin(); it != lost_.end(); ++it) {
+    if (t < it->second.time()) continue;
+    const double distance = (it->second.predict(t).mean - position).norm();
+    if (distance <= best_distance) {
+      best_distance = distance;
+      best = it;
+    }
+  }
+  if (best == lost_.end()) return std::nullopt;
+  ConstantVelocityEkf filter = std::move(best->second);
+  lost_.erase(best);
+  return filter;
+}
+
+bool Predictor::drop(TrackId id) {
+  const auto it = tracks_.find(id);
+  if (it == tracks_.end()) return false;
+  lost_.insert_or_assign(id, std::move(it->second));
+  tracks_.erase(it);
+  return true;
+}
 
 }  // namespace stepaside::prediction

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -45,6 +46,15 @@ struct PredictorConfig {
   double heading_diffusion = 0.0075;  ///< D, rad^2/s
   double horizon = 3.0;        ///< s
   double horizon_step = 0.1;   ///< s, one LiDAR frame
+  // A dropped track's filter is kept for reacquire_time after its last measurement, and a new
+  // track whose first measurement lies within reacquire_gate of where that filter has the
+  // person takes it over: the perception lost the person for a moment and found them again
+  // under a new id. The velocity is then known at once rather than after about five frames, and
+  // the conflict risk does not lapse in between (corridor_single, full perception, bench seed
+  // 18: a person lost for 1.2 s at 13 m came back at rest, the risk cleared, the robot resumed
+  // and yielded again 0.3 s later).
+  double reacquire_time = 1.5;  ///< s
+  double reacquire_gate = 1.0;  ///< m, the tracker's gate
 
   template <class V>
   void visit(V& v) {
@@ -57,26 +67,34 @@ struct PredictorConfig {
       "at h s ahead, rad^2/s (0: straight constant velocity)");
     v("horizon", horizon, "how far ahead predict_horizon() looks, s");
     v("horizon_step", horizon_step, "time between the samples of predict_horizon(), s");
+    v("reacquire_time", reacquire_time,
+      "a dropped track's filter is kept this long after its last measurement for a new track to take over, s");
+    v("reacquire_gate", reacquire_gate,
+      "a new track takes over a dropped one whose predicted position is within this of its first measurement, m");
   }
 };
 
 enum class UpdateStatus {
   kStarted,                ///< a new track began with this measurement
+  kReacquired,             ///< a new track took over a recently dropped one's filter (reacquire_gate)
   kUpdated,                ///< fused into an existing track
   kRejectedNotFinite,      ///< time, position or covariance not finite
   kRejectedOutOfOrder,     ///< earlier than the track's last measurement
   kRejectedBadCovariance,  ///< covariance not symmetric positive definite
 };
 const char* to_string(UpdateStatus status);
-inline bool accepted(UpdateStatus s) { return s == UpdateStatus::kStarted || s == UpdateStatus::kUpdated; }
+inline bool accepted(UpdateStatus s) {
+  return s == UpdateStatus::kStarted || s == UpdateStatus::kReacquired || s == UpdateStatus::kUpdated;
+}
 
 class Predictor {
  public:
   /// Throws std::invalid_argument for a config that cannot work (negative noise,
-  /// velocity_deviation or heading_diffusion, horizon_step <= 0).
+  /// velocity_deviation, heading_diffusion, reacquire_time or reacquire_gate, horizon_step <= 0).
   explicit Predictor(const PredictorConfig& config = {});
 
-  /// Fuses a position measurement of a track (m, at time t), starting the track if it is new.
+  /// Fuses a position measurement of a track (m, at time t), starting the track if it is new
+  /// (from a recently dropped track's filter, if one has the person within reacquire_gate).
   /// Without a covariance the configured measurement noise is used. Two measurements at the
   /// same time are both fused (two detections of one person in one frame).
   UpdateStatus update(TrackId id, Time t, const Eigen::Vector2d& position,
@@ -95,7 +113,8 @@ class Predictor {
   /// own predict() is straight constant velocity without the velocity deviation: use
   /// Predictor::predict.
   const ConstantVelocityEkf* find(TrackId id) const;
-  /// Forgets a track; false if it was unknown.
+  /// Ends a track; false if it was unknown. Its filter is kept for reacquire_time (see
+  /// PredictorConfig) but no longer answers for `id`.
   bool drop(TrackId id);
   std::size_t size() const { return tracks_.size(); }
   const PredictorConfig& config() const { return config_; }
@@ -107,9 +126,14 @@ class Predictor {
   /// covariance plus (c (t - time) |v|)^2 on each axis.
   PositionPrediction person_at(const ConstantVelocityEkf& track, Time t) const;
 
+  /// The dropped filter nearest `position` at t within reacquire_gate, taken out of lost_;
+  /// forgets the ones older than reacquire_time first.
+  std::optional<ConstantVelocityEkf> reacquire(Time t, const Eigen::Vector2d& position);
+
   PredictorConfig config_;
   Eigen::Matrix2d default_measurement_covariance_;
   std::unordered_map<TrackId, ConstantVelocityEkf> tracks_;
+  std::map<TrackId, ConstantVelocityEkf> lost_;  ///< dropped, by their old id (ordered: ties go to the oldest)
 };
 
 }  // namespace stepaside::prediction

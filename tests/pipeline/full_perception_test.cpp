@@ -73,10 +73,11 @@ TEST(FullPerception, TracksThePersonWalkingAtTheStandingRobotWithOneIdAndKeepsTh
     fp.update(d.time);
     // The robot stands while the free-space test warms up (the first frame ends at 0.1 s),
     // then goes.
-    if (d.time < PipelineConfig{}.perception_warm_up)
+    if (d.time < PipelineConfig{}.perception_warm_up) {
       ASSERT_NE(fp.stop_reason().find("perception warming up"), std::string::npos) << "at " << d.time;
-    else if (d.time > PipelineConfig{}.perception_warm_up + 0.15)
+    } else if (d.time > PipelineConfig{}.perception_warm_up + 0.15) {
       ASSERT_TRUE(fp.stop_reason().empty()) << "at " << d.time << ": " << fp.stop_reason();
+    }
     ASSERT_FALSE(fp.trajectory().empty());
     const StampedPose& newest = fp.trajectory().back();
     worst_pose_error = std::max(worst_pose_error, (newest.pose.t - true_pose(d, newest.t).t).norm());

@@ -250,8 +250,11 @@ TEST_F(GoalRuleTest, ACycleWithNothingReachableDoesNotSetTheSideStepBack) {
   ASSERT_EQ(first.rule, GoalRule::kBeside);
   ASSERT_NEAR(first.position.x(), -0.5, 1e-9);
   previous = previous_for_next_cycle(previous, first);
-  // One cycle finds nothing reachable: the goal is the robot, and the side step is kept.
-  const AvoidanceGoal stuck = place_avoidance_goal({-0.2, -0.5}, people, {}, nothing, previous);
+  // One cycle finds nothing reachable (past the side's hold, side_switch_cycles): the goal is
+  // the robot, and the side step is kept.
+  AvoidanceGoalConfig no_hold;
+  no_hold.side_switch_cycles = 0;
+  const AvoidanceGoal stuck = place_avoidance_goal({-0.2, -0.5}, people, no_hold, nothing, previous);
   ASSERT_EQ(stuck.rule, GoalRule::kUnreachable);
   previous = previous_for_next_cycle(previous, stuck);
   ASSERT_TRUE(previous);
@@ -261,6 +264,35 @@ TEST_F(GoalRuleTest, ACycleWithNothingReachableDoesNotSetTheSideStepBack) {
   const AvoidanceGoal next = place_avoidance_goal({-0.3, -0.9}, people, {}, anything, previous);
   EXPECT_NEAR(next.position.x(), -0.5, 1e-9) << to_string(next.rule);
   EXPECT_NEAR(place_avoidance_goal({-0.3, -0.9}, people, {}, anything, stuck).position.x(), -0.8, 1e-9);
+}
+
+TEST_F(GoalRuleTest, AnEncounterGivesUpItsSideOnlyOnceItStaysOutOfReach) {
+  // The encounter steps to the robot's right; now only the left is reachable. The right's goal
+  // is kept for side_switch_cycles - 1 cycles (a heading estimate that wobbles puts a side out
+  // of reach for a cycle or two), then the step goes to the left.
+  const std::vector<PredictedPerson> people = {{1, {5.0, 0.0}, {-1.3, 0.0}}};
+  const Eigen::Vector2d robot(0.0, -0.3);
+  const auto left_only = [](const Eigen::Vector2d& x) { return x.y() > 0.0; };
+  const AvoidanceGoalConfig config;
+  ASSERT_GE(config.side_switch_cycles, 2);
+  std::optional<AvoidanceGoal> previous = AvoidanceGoal{{-0.5, -1.5}, GoalRule::kBeside};
+  for (int k = 1; k < config.side_switch_cycles; ++k) {
+    const AvoidanceGoal held = place_avoidance_goal(robot, people, config, left_only, previous);
+    EXPECT_EQ(held.position, Eigen::Vector2d(-0.5, -1.5)) << "cycle " << k;
+    EXPECT_EQ(held.rule, GoalRule::kBeside);
+    EXPECT_EQ(held.held_cycles, k);
+    previous = previous_for_next_cycle(previous, held);
+  }
+  const AvoidanceGoal switched = place_avoidance_goal(robot, people, config, left_only, previous);
+  EXPECT_EQ(switched.rule, GoalRule::kMirrorSide) << to_string(switched.rule);
+  EXPECT_GT(switched.position.y(), 1.0);
+  EXPECT_EQ(switched.held_cycles, 0);
+  // A side back within reach during the hold is kept, and the count starts again.
+  const auto anything = [](const Eigen::Vector2d&) { return true; };
+  const AvoidanceGoal back =
+      place_avoidance_goal(robot, people, config, anything, AvoidanceGoal{{-0.5, -1.5}, GoalRule::kBeside, 3});
+  EXPECT_LT(back.position.y(), -1.0);
+  EXPECT_EQ(back.held_cycles, 0);
 }
 
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
@@ -282,6 +314,9 @@ TEST(PotentialField, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(PotentialField{config}, std::invalid_argument);
   config = {};
   config.goal.goal_clearance = kNaN;
+  EXPECT_THROW(PotentialField{config}, std::invalid_argument);
+  config = {};
+  config.goal.side_switch_cycles = -1;
   EXPECT_THROW(PotentialField{config}, std::invalid_argument);
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -124,6 +125,44 @@ TEST(Predictor, RejectsConfigsThatCannotWork) {
   EXPECT_THROW(Predictor{config}, std::invalid_argument);
   config.heading_diffusion = kInf;
   EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.reacquire_gate = -1.0;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+  config = {};
+  config.reacquire_time = kNaN;
+  EXPECT_THROW(Predictor{config}, std::invalid_argument);
+}
+
+TEST(Predictor, ANewTrackWhereADroppedOneHasThePersonTakesOverTheirMotion) {
+  Predictor predictor = walking_person();  // track 3 at (1, 2) at t = 1 s, 1 m/s along +x
+  ASSERT_TRUE(predictor.drop(3));
+  // Found again 1 s later under a new id, where the walk has taken them: the velocity is known
+  // at once, within the conflict risk's trust (0.15 m/s).
+  EXPECT_EQ(predictor.update(7, 2.0, Eigen::Vector2d(2.05, 2.0)), UpdateStatus::kReacquired);
+  const ConstantVelocityEkf* found = predictor.find(7);
+  ASSERT_NE(found, nullptr);
+  EXPECT_NEAR(found->velocity().x(), 1.0, 0.1);
+  const double sigma = std::sqrt(found->covariance().block<2, 2>(2, 2).eigenvalues().real().maxCoeff());
+  EXPECT_LT(sigma, 0.15);
+  EXPECT_EQ(predictor.find(3), nullptr);
+  // A dropped filter is taken over once: a second new track there starts at rest.
+  EXPECT_EQ(predictor.update(8, 2.0, Eigen::Vector2d(2.1, 2.0)), UpdateStatus::kStarted);
+  EXPECT_NEAR(predictor.find(8)->velocity().norm(), 0.0, 1e-12);
+}
+
+TEST(Predictor, ANewTrackFarFromOrLongAfterADroppedOneStartsAtRest) {
+  Predictor off_the_walk = walking_person();
+  off_the_walk.drop(3);
+  EXPECT_EQ(off_the_walk.update(7, 2.0, Eigen::Vector2d(2.0, 3.5)), UpdateStatus::kStarted);  // 1.5 m off
+  Predictor too_late = walking_person();
+  too_late.drop(3);
+  EXPECT_EQ(too_late.update(7, 3.0, Eigen::Vector2d(3.0, 2.0)), UpdateStatus::kStarted);  // 2 s on
+  PredictorConfig never;
+  never.reacquire_time = 0.0;
+  Predictor without(never);
+  for (int k = 0; k <= 10; ++k) without.update(3, 0.1 * k, Eigen::Vector2d(0.1 * k, 2.0));
+  without.drop(3);
+  EXPECT_EQ(without.update(7, 1.1, Eigen::Vector2d(1.1, 2.0)), UpdateStatus::kStarted);
 }
 
 // The lasting velocity deviation widens a walker's ellipse by c h |v| on each axis, on top of
