@@ -133,7 +133,7 @@ class Predictor {
   PredictorConfig config_;
   Eigen::Matrix2d default_measurement_covariance_;
   std::unordered_map<TrackId, ConstantVelocityEkf> tracks_;
-  std::map<TrackId, ConstantVelocityEkf> lost_;  ///< dropped, by their old id (ordered: ties go to the oldest)
+  std::map<TrackId, ConstantVelocityEkf> lost_;  ///< dropped, by their old id (ordered: an equal distance goes to the newest)
 };
 
 }  // namespace stepaside::prediction
