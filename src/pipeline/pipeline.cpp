@@ -196,6 +196,7 @@ void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const predic
   previous_field_goal_ = planning::previous_for_next_cycle(previous_field_goal_, field_.goal());
   planning::AvoidanceRequest request;
   request.robot = robot.t;
+  request.robot_yaw = robot.yaw;
   request.previous_point = previous_avoidance_point_;
   request.came_from = came_from_;
   request.people = people;

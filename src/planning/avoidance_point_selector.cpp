@@ -27,10 +27,11 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
   if (!non_negative(c.sample_radius) || c.sample_radius == 0.0)
     throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
-      !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) ||
+      !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) || !non_negative(c.fallback_lane) ||
       !(c.people_potential_saturation >= 0.0))
     throw std::invalid_argument(
-        "avoidance point: weights, safety_saturation, people_potential_saturation and fallback_distance must be >= 0");
+        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance and fallback_lane "
+        "must be >= 0");
 }
 
 AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, const PotentialField& field,
@@ -134,6 +135,14 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     choice.message = "robot position not finite: staying";
     return;
   }
+  // Away from the people, nearest weighted most.
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
+  for (const prediction::PredictedPerson& person : request.people) {
+    if (!person.position.allFinite()) continue;
+    const Eigen::Vector2d e = robot - person.position;
+    const double d = e.norm();
+    if (d > 1e-6) away += e / (d * (1.0 + d));
+  }
   // Back along the robot's recent positions, newest first, for fallback_distance.
   double left = config_.fallback_distance;
   std::vector<Eigen::Vector2d> path = {robot};
@@ -145,7 +154,28 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     path.push_back(length <= left ? *it : Eigen::Vector2d(path.back() + (left / length) * step));
     left -= length;
   }
-  if (path.size() > 1) {
+  // Unless the way back leads into the path of someone catching up from behind: a robot that had
+  // walked on away from them turned back into them (crowd_replay, truth perception: in 8 of 16
+  // runs with contact over 120 seeds the fallback's point lay toward the person in the last
+  // 1-2 s). Only people walking the way the robot faces count. A corridor's oncoming people walk
+  // against it, and after backing up from them by the wall the way back (toward them, alongside
+  // their path) is what lets the robot go on: counting them too, corridor_multi reached its goal
+  // in 13 instead of 18 of 20 runs with full perception.
+  const Eigen::Vector2d facing(std::cos(request.robot_yaw), std::sin(request.robot_yaw));
+  const auto into_someones_path = [&](const Eigen::Vector2d& end) {
+    for (const prediction::PredictedPerson& person : request.people) {
+      if (!person.position.allFinite() || !person.velocity.allFinite()) continue;
+      const double speed = person.velocity.norm();
+      if (speed < 1e-6 || person.velocity.dot(robot - person.position) <= 0.0) continue;  // not coming closer
+      if (!(person.velocity.dot(facing) > 0.0)) continue;  // not catching up from behind (or no heading)
+      if ((end - person.position).norm() >= (robot - person.position).norm()) continue;
+      const Eigen::Vector2d along = person.velocity / speed;
+      const double u = (end - person.position).dot(along);
+      if (u > 0.0 && (end - person.position - u * along).norm() < config_.fallback_lane) return true;
+    }
+    return false;
+  };
+  if (path.size() > 1 && !into_someones_path(path.back())) {
     choice.outcome = AvoidanceOutcome::kFallbackRetreatAlongPath;
     choice.path = path;
     choice.point = path.back();
@@ -153,14 +183,7 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     choice.message = why.str();
     return;
   }
-  // Away from the people, nearest weighted most.
-  Eigen::Vector2d away = Eigen::Vector2d::Zero();
-  for (const prediction::PredictedPerson& person : request.people) {
-    if (!person.position.allFinite()) continue;
-    const Eigen::Vector2d e = robot - person.position;
-    const double d = e.norm();
-    if (d > 1e-6) away += e / (d * (1.0 + d));
-  }
+  if (path.size() > 1) why << " (the way the robot came leads into someone's path)";
   if (away.norm() > 1e-9) {
     choice.outcome = AvoidanceOutcome::kFallbackAwayFromPeople;
     choice.point = robot + config_.fallback_distance * away.normalized();

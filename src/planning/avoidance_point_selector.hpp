@@ -28,8 +28,9 @@
 // samples land beyond the walls).
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
-// fallback_distance along the way the robot came (its recent positions), or, without those,
-// straight away from the people, or, with neither, stays where it is.
+// fallback_distance along the way the robot came (its recent positions), unless that way leads
+// into the path of someone catching up from behind, or else straight away from the people, or,
+// with neither, stays where it is.
 //
 // Sampling is deterministic: every call draws from a fresh Rng seeded with `seed`.
 
@@ -59,6 +60,11 @@ struct AvoidancePointConfig {
   /// The people's part of U in Q is capped at this (see score()).
   double people_potential_saturation = 2.0;
   double fallback_distance = 1.0;   ///< m, how far a fallback retreats
+  /// The way back counts as leading into the way of someone catching up from behind (coming
+  /// closer, walking the way the robot faces) when its end lies nearer to them than the robot
+  /// does and within this of the line they walk ahead of them: the Go1's 0.15 m half width
+  /// side-on, a 0.25 m person and 0.2 m (AvoidanceGoalConfig::min_side_clearance).
+  double fallback_lane = 0.6;       ///< m
   int seed = 1;
 
   template <class V>
@@ -75,6 +81,9 @@ struct AvoidancePointConfig {
     v("people_potential_saturation", people_potential_saturation,
       "the people's repulsion U_rep counts in Q (equation 8) up to this value");
     v("fallback_distance", fallback_distance, "how far the fallback retreats when nothing is feasible, m");
+    v("fallback_lane", fallback_lane,
+      "the way back is not taken when it ends nearer to someone catching up from behind and within this of their "
+      "path ahead, m");
     v("seed", seed, "seed of the sampler (each call starts from it)");
   }
 };
@@ -93,7 +102,7 @@ struct AvoidanceCandidate {
 enum class AvoidanceOutcome {
   kSelected,                  ///< the best feasible candidate
   kFallbackRetreatAlongPath,  ///< nothing feasible: back along the way the robot came
-  kFallbackAwayFromPeople,    ///< nothing feasible, no past path: straight away from the people
+  kFallbackAwayFromPeople,    ///< nothing feasible, no past path (or it leads into someone's way): away from the people
   kFallbackStay,              ///< nothing feasible, no past path, nobody around: stay
 };
 const char* to_string(AvoidanceOutcome outcome);
@@ -114,6 +123,7 @@ struct AvoidanceChoice {
 /// What the selector needs besides the maps; plain values the pipeline fills.
 struct AvoidanceRequest {
   Eigen::Vector2d robot = Eigen::Vector2d::Zero();   ///< x_start, map frame
+  double robot_yaw = 0.0;                            ///< rad, map frame: where the robot faces
   std::optional<Eigen::Vector2d> previous_point;     ///< x_prev, the last cycle's x*
   std::span<const Eigen::Vector2d> came_from;        ///< the robot's recent positions, oldest first
   std::span<const prediction::PredictedPerson> people;

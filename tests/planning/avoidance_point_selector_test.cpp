@@ -21,6 +21,7 @@ struct Scene {
   OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
   std::vector<PredictedPerson> people;
   Eigen::Vector2d robot = Eigen::Vector2d::Zero();
+  double robot_yaw = 0.0;
   std::vector<Eigen::Vector2d> came_from;
   AvoidancePointConfig config;
   LocalCostmap costmap;
@@ -31,6 +32,7 @@ struct Scene {
     field.compute(costmap, people);
     AvoidanceRequest request;
     request.robot = robot;
+    request.robot_yaw = robot_yaw;
     request.came_from = came_from;
     request.people = people;
     return AvoidancePointSelector(config).select(costmap, field, request);
@@ -156,6 +158,30 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   EXPECT_NE(back.message.find("no feasible avoidance point"), std::string::npos) << back.message;
   EXPECT_NE(back.message.find("along the way the robot came"), std::string::npos) << back.message;
 
+  // Someone catching up from behind: the way back leads toward them, so it retreats away.
+  scene.people = {{1, {-2.0, 0.0}, {1.3, 0.0}}};
+  const AvoidanceChoice ahead = scene.run();
+  EXPECT_EQ(ahead.outcome, AvoidanceOutcome::kFallbackAwayFromPeople) << ahead.message;
+  EXPECT_NEAR(ahead.point.x(), 1.0, 1e-9);
+  EXPECT_NE(ahead.message.find("leads into someone's path"), std::string::npos) << ahead.message;
+  // Toward them but beside their path (by a corridor's wall), the way back is still taken.
+  scene.people = {{1, {-2.0, 0.8}, {1.3, 0.0}}};
+  EXPECT_EQ(scene.run().outcome, AvoidanceOutcome::kFallbackRetreatAlongPath);
+  // So is the way back of a robot that backed away from someone walking toward its face: it
+  // faces them (as the robot in a corridor walking on toward its goal after backing up).
+  scene.people = {{1, {-2.0, 0.0}, {1.3, 0.0}}};
+  scene.robot_yaw = M_PI;
+  EXPECT_EQ(scene.run().outcome, AvoidanceOutcome::kFallbackRetreatAlongPath);
+  scene.robot_yaw = kNaN;  // no heading: nobody counts as catching up
+  EXPECT_EQ(scene.run().outcome, AvoidanceOutcome::kFallbackRetreatAlongPath);
+  scene.robot_yaw = 0.0;
+  // And one who has passed and walks away does not count.
+  scene.people = {{1, {2.0, 0.0}, {-1.0, 0.0}}, {2, {-0.7, 0.3}, {-1.3, 0.0}}};
+  const AvoidanceChoice passed = scene.run();
+  EXPECT_EQ(passed.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << passed.message;
+  EXPECT_NEAR(passed.point.x(), -1.0, 1e-9);
+
+  scene.people = {{1, {2.0, 0.0}, {-1.0, 0.0}}};
   scene.came_from.clear();
   const AvoidanceChoice away = scene.run();
   EXPECT_EQ(away.outcome, AvoidanceOutcome::kFallbackAwayFromPeople);
@@ -268,6 +294,9 @@ TEST(AvoidancePointSelector, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
   config = {};
   config.w_pot = kNaN;
+  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
+  config = {};
+  config.fallback_lane = -0.1;
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
 }
 
