@@ -79,7 +79,7 @@ void BM_TebCycle(benchmark::State& state) {
   Command velocity;
   Time now = 0.0;
   std::vector<double> cycle_ms;
-  double poses = 0.0, candidates = 0.0, reinitialised = 0.0, band_time = 0.0, travelled = 0.0;
+  double poses = 0.0, candidates = 0.0, reinitialised = 0.0, stalled = 0.0, band_time = 0.0, travelled = 0.0;
   for (auto _ : state) {
     const std::vector<PredictedPerson> predicted = predictions(people, now);
     TebRequest request;
@@ -94,6 +94,7 @@ void BM_TebCycle(benchmark::State& state) {
     cycle_ms.push_back(cpu_ms() - t0);
     candidates += result.candidates;
     reinitialised += result.reinitialised ? 1.0 : 0.0;
+    stalled += result.stalled ? 1.0 : 0.0;
     poses += teb.band() ? teb.band()->size() : 0;
     band_time += teb.band() ? teb.band()->total_time() : 0.0;
 
@@ -119,6 +120,7 @@ void BM_TebCycle(benchmark::State& state) {
   state.counters["poses"] = poses / static_cast<double>(cycle_ms.size());
   state.counters["candidates"] = candidates / static_cast<double>(cycle_ms.size());
   state.counters["reinitialised"] = reinitialised / static_cast<double>(cycle_ms.size());
+  state.counters["stalled"] = stalled / static_cast<double>(cycle_ms.size());
   // The band's duration and the robot's mean speed say whether a long band is a slow one.
   state.counters["band_s"] = band_time / static_cast<double>(cycle_ms.size());
   state.counters["speed_mps"] = travelled / (kPeriod * static_cast<double>(cycle_ms.size()));

@@ -330,6 +330,7 @@ bool TebBand::solve(const Command& velocity, const TebScene& scene, double obsta
   options.min_lm_diagonal = c.min_lm_diagonal;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  if (summary.termination_type == ceres::CONVERGENCE || summary.final_cost < summary.initial_cost) stalled_ = false;
   bool finite = true;
   for (auto& p : poses_) {
     finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
@@ -347,6 +348,7 @@ bool TebBand::optimise(const Command& velocity, const TebScene& scene) {
   if (size() < 2) return false;
   double multiplier = 1.0;
   bool ok = true;
+  stalled_ = true;
   for (int outer = 0; outer < config_.no_outer_iterations && ok; ++outer) {
     resize();
     ok = solve(velocity, scene, multiplier);

@@ -50,6 +50,9 @@ class TebBand {
   /// moving at `velocity`. False if the solver reports an unusable solution or the band is no
   /// longer finite.
   bool optimise(const Command& velocity, const TebScene& scene);
+  /// The last optimise() moved nothing: in every round the solver rejected every step it tried
+  /// (no lower cost, no convergence). The band is then the warm start, pruned and resized.
+  bool stalled() const { return stalled_; }
 
   bool empty() const { return poses_.empty(); }
   int size() const { return static_cast<int>(poses_.size()); }
@@ -77,6 +80,7 @@ class TebBand {
   teb::Limits velocity_limits_, acceleration_limits_;
   std::vector<std::array<double, 3>> poses_;  ///< x, y, theta: Ceres parameter blocks
   std::vector<double> dts_;
+  bool stalled_ = false;
 };
 
 }  // namespace stepaside::planning

@@ -30,8 +30,12 @@ struct TebConfig {
   /// Smallest damping Levenberg-Marquardt puts on a parameter. Ceres scales its damping by each
   /// parameter's own curvature (1e-6 at least), and a heading or time step that no active term
   /// touches (every bound inside its hinge) then gets almost none: the step swings it by
-  /// radians, lands across a dozen hinges and is rejected, and the band stalls.
-  double min_lm_diagonal = 0.1;
+  /// radians, lands across a dozen hinges and is rejected, and the band stalls. At 0.1 it still
+  /// did, behind a goal that moves on along the path each cycle: the last segment grows with
+  /// its time step fixed, every step of every round was rejected (cost unchanged) in 20% of the
+  /// solves of non_yielding (seed 1, truth perception), the band froze for 4 s and the robot
+  /// rocked in place 1 m short of its goal. At 1.0 one solve in 1200 stalled there.
+  double min_lm_diagonal = 1.0;
   /// A new goal farther than this from the band's end discards the warm start (TEB's
   /// force_reinit_new_goal_dist).
   double force_reinit_new_goal_dist = 1.0;

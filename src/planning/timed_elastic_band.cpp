@@ -323,6 +323,7 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
   if (best > 0 && current_cost < kInf && best_cost >= config_.selection_cost_hysteresis * current_cost) best = 0;
   result.switched_class = best > 0;
   band_ = std::move(bands[static_cast<size_t>(best)]);
+  result.stalled = band_->stalled();
   result.status = TebResult::Status::kOk;
   result.command = command_from(*band_, last_command_.value_or(request.velocity));
   last_command_ = result.command;

@@ -55,6 +55,9 @@ struct TebResult {
   /// The warm start was dropped for a fresh band that was cheaper (selection cost, with
   /// selection_cost_hysteresis) before either was optimised.
   bool reinitialised = false;
+  /// The solver moved nothing of the chosen band this cycle (TebBand::stalled): its command
+  /// comes from last cycle's poses.
+  bool stalled = false;
 
   bool ok() const { return status == Status::kOk; }
 };

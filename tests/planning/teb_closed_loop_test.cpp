@@ -28,6 +28,7 @@ struct ClosedLoopRun {
   std::vector<Pose2> poses;  ///< one per cycle, after the command was applied
   std::vector<double> vx;    ///< the command's vx, one per cycle, m/s
   double max_abs_wz = 0.0;   ///< largest yaw-rate command, rad/s
+  int stalled = 0;           ///< cycles whose band the solver did not move (TebResult::stalled)
 };
 
 // The robot walks toward a local goal `lookahead` m ahead on the centre line (capped at
@@ -49,7 +50,9 @@ ClosedLoopRun walk_the_corridor(double start_y, double goal_x, double seconds, d
     const std::vector<Eigen::Vector2d> path{pose.t, request.goal.t};
     request.path = path;
     request.field = &field;
-    const Command cmd = teb.plan(request).command;
+    const TebResult result = teb.plan(request);
+    const Command cmd = result.command;
+    run.stalled += result.stalled ? 1 : 0;
     run.vx.push_back(cmd.vx);
     run.max_abs_wz = std::max(run.max_abs_wz, std::abs(cmd.wz));
     constexpr double kStep = 0.001, kLag = 0.2;
@@ -83,6 +86,23 @@ TEST(TebClosedLoop, WalksStraightDownACorridorFromSlightlyOffCentre) {
   // It stops at the goal (TEB's 5 cm tolerance, a little more for the lagged stop).
   EXPECT_NEAR(run.poses.back().x(), 12.0, 0.1);
   EXPECT_NEAR(run.poses.back().y(), 0.0, 0.1);
+}
+
+// The local goal moves on with the robot, so the band's last segment grows each cycle while
+// its time step stays: its velocity and acceleration hinges take over the cost. With a damping
+// floor (min_lm_diagonal) of 0.1 the solver rejected every step in 150 of these 2500 cycles,
+// the band froze and the robot rocked behind its frozen poses (in the simulator, 1 m short of
+// its goal for 4 s).
+TEST(TebClosedLoop, TheSolverKeepsMovingTheBandBehindAGoalThatMovesOn) {
+  int stalled = 0, cycles = 0;
+  for (const double lookahead : {1.0, 3.0}) {
+    for (const double start_y : {-0.3, -0.1, 0.05, 0.2, 0.4}) {
+      const ClosedLoopRun run = walk_the_corridor(start_y, 12.0, 25.0, lookahead);
+      stalled += run.stalled;
+      cycles += static_cast<int>(run.vx.size());
+    }
+  }
+  EXPECT_LE(stalled, 5) << "of " << cycles << " cycles";
 }
 
 }  // namespace
