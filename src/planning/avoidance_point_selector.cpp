@@ -137,14 +137,6 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     choice.message = "robot position not finite: staying";
     return;
   }
-  // Away from the people, nearest weighted most.
-  Eigen::Vector2d away = Eigen::Vector2d::Zero();
-  for (const prediction::PredictedPerson& person : request.people) {
-    if (!person.position.allFinite()) continue;
-    const Eigen::Vector2d e = robot - person.position;
-    const double d = e.norm();
-    if (d > 1e-6) away += e / (d * (1.0 + d));
-  }
   // Back along the robot's recent positions, newest first, for fallback_distance.
   double left = config_.fallback_distance;
   std::vector<Eigen::Vector2d> path = {robot};
@@ -186,6 +178,14 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     return;
   }
   if (path.size() > 1) why << " (the way the robot came leads into someone's path)";
+  // Away from the people, nearest weighted most.
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
+  for (const prediction::PredictedPerson& person : request.people) {
+    if (!person.position.allFinite()) continue;
+    const Eigen::Vector2d e = robot - person.position;
+    const double d = e.norm();
+    if (d > 1e-6) away += e / (d * (1.0 + d));
+  }
   if (away.norm() > 1e-9) {
     choice.outcome = AvoidanceOutcome::kFallbackAwayFromPeople;
     choice.point = robot + config_.fallback_distance * away.normalized();

@@ -111,7 +111,7 @@ struct AvoidanceCandidate {
 enum class AvoidanceOutcome {
   kSelected,                  ///< the best feasible candidate
   kFallbackRetreatAlongPath,  ///< nothing feasible: back along the way the robot came
-  kFallbackAwayFromPeople,    ///< nothing feasible, no past path (or it leads into someone's way): away from the people
+  kFallbackAwayFromPeople,    ///< nothing feasible, no way back (or it leads to someone): away from the people
   kFallbackStay,              ///< nothing feasible, no past path, nobody around: stay
   /// Feasible candidates only across the nearest oncoming path from a side step's x_g: the
   /// previous x* (on x_g's side) is kept.
