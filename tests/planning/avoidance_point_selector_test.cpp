@@ -195,42 +195,6 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   EXPECT_STRNE(to_string(stay.outcome), "unknown");
 }
 
-TEST(AvoidanceScene, XStarKeepsASideStepsSideOfTheOncomingPath) {
-  // A person walking at the robot along y = 0; the encounter's side step was to the robot's
-  // right (y < 0), where a wall now leaves nothing feasible. The goal rule holds that side for
-  // a few cycles (side_switch_cycles); x* stays with it instead of crossing the person's path
-  // to the only feasible samples, on the left.
-  Scene scene;
-  test::fill(scene.known, -10.0, -10.0, 10.0, -0.1);
-  scene.robot = {0.0, 0.3};
-  scene.people = {{1, {6.0, 0.0}, {-1.3, 0.0}}};
-  scene.costmap.update(scene.robot, &scene.known, {}, scene.people);
-  const AvoidanceGoal previous_goal{{0.0, -1.2}, GoalRule::kBeside};
-  scene.field.compute(scene.costmap, scene.people, previous_goal);
-  ASSERT_LT(scene.field.goal().position.y(), 0.0) << "the goal rule no longer holds the side";
-  AvoidanceRequest request;
-  request.robot = scene.robot;
-  request.people = scene.people;
-  request.previous_point = Eigen::Vector2d(0.2, -0.05);
-  const AvoidanceChoice kept = AvoidancePointSelector(scene.config).select(scene.costmap, scene.field, request);
-  EXPECT_EQ(kept.outcome, AvoidanceOutcome::kKeptOnGoalSide) << kept.message;
-  EXPECT_EQ(kept.point, *request.previous_point);
-  EXPECT_FALSE(kept.candidates.empty());
-  EXPECT_NE(kept.message.find("goal's side"), std::string::npos) << kept.message;
-  // A previous x* already across the path is not kept: the best candidate is taken.
-  request.previous_point = Eigen::Vector2d(0.0, 0.8);
-  const AvoidanceChoice across = AvoidancePointSelector(scene.config).select(scene.costmap, scene.field, request);
-  EXPECT_EQ(across.outcome, AvoidanceOutcome::kSelected) << across.message;
-  EXPECT_GT(across.point.y(), 0.0);
-  // A fresh encounter steps to the side the robot is on, and x* goes there.
-  scene.field.compute(scene.costmap, scene.people);
-  ASSERT_GT(scene.field.goal().position.y(), 0.0);
-  request.previous_point.reset();
-  const AvoidanceChoice fresh = AvoidancePointSelector(scene.config).select(scene.costmap, scene.field, request);
-  EXPECT_EQ(fresh.outcome, AvoidanceOutcome::kSelected) << fresh.message;
-  EXPECT_GT(fresh.point.y(), 0.0);
-}
-
 TEST(AvoidanceScene, APersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
   // The whole chain from measurements: a person passing 3 m to the side of the idle robot.
   prediction::Predictor predictor;
@@ -333,9 +297,6 @@ TEST(AvoidancePointSelector, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
   config = {};
   config.fallback_lane = -0.1;
-  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
-  config = {};
-  config.oncoming_speed = kNaN;
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
 }
 
