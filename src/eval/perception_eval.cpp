@@ -131,10 +131,16 @@ class Scorer {
         s.worst_velocity_error_t = t;
       }
     }
+    // A track on a person too little seen to be in view is not false: nothing could pair it.
+    // One beside a person in view that got another track is (a duplicate).
     for (std::size_t b = 0; b < seen.size(); ++b) {
+      const Eigen::Vector2d at = seen[b]->center.head<2>().cast<double>();
+      const bool on_unseen_person = std::any_of(people.begin(), people.end(), [&](const PersonInFrame& p) {
+        return p.points < c_.min_points_in_view && (at - p.position).norm() <= c_.match_distance;
+      });
       TrackScore& ts = tracks_[seen[b]->id];
       ++ts.frames_seen;
-      ts.frames_paired += track_paired[b];
+      ts.frames_paired += track_paired[b] || on_unseen_person;
     }
   }
 

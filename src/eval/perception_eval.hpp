@@ -11,7 +11,9 @@
 // - object level: each frame, moving people with at least `min_points_in_view` points in range
 //   are paired with the confirmed tracks seen this frame by a gated assignment on ground-plane
 //   distance (`match_distance`). detection_rate = paired / in view; a confirmed track that is
-//   paired in fewer than half of the frames it is seen in is a false track; id_switches counts
+//   paired in fewer than half of the frames it is seen in is a false track (a frame in which it
+//   lies within match_distance of a person with too few points to be in view counts as
+//   paired); id_switches counts
 //   the changes of track id paired with a person; velocity_rmse_mps is over the pairs of
 //   people walking steadily at a walking speed (the "people walking at 1-1.5 m/s":
 //   true speed in [walking_speed_min, walking_speed_max] and true velocity within
