@@ -87,12 +87,23 @@ Clusterer::Clusterer(const ClusterConfig& config)
     : config_(checked(config)), neighbors_(neighbor_offsets(config.connectivity)) {}
 
 // Seeds are the ever-free voxels hit this frame. Growth continues through ever-free voxels and
-// stops at the first voxel that is not: that voxel joins as the rim.
+// up through young ones, and stops at the first voxel it cannot go on through: that voxel joins
+// as the rim.
 std::vector<std::vector<std::int32_t>> Clusterer::grow(const VoxelHits& hits) {
   const auto n = static_cast<std::int32_t>(hits.voxels.size());
   index_.reset(hits.voxels.size());
   for (std::int32_t i = 0; i < n; ++i) index_.try_emplace(pack_key(hits.voxels[i]), i);
 
+  // Young voxels are grown through only upward: a body stands on its legs, while static space
+  // that a person hid from view reappears young and lies along or below them (the floor and
+  // wall in their shadow). Grown down and sideways too, the clusters took in pieces of the
+  // shadowed floor and the wall behind, and in stationary_single the velocity RMSE rose from
+  // 0.079 to 0.116 m/s (pointwise poses). Hand-built hits may leave `young` empty: none is young.
+  const auto grows = [&](std::int32_t k, const VoxelIndex& step) {
+    return hits.ever_free[k] ||
+           (step.x() == 0 && step.y() == 0 && step.z() > 0 && k < static_cast<std::int32_t>(hits.young.size()) &&
+            hits.young[k]);
+  };
   std::vector<std::int32_t> group_of(hits.voxels.size(), -1);
   std::vector<std::vector<std::int32_t>> groups;
   std::vector<std::int32_t> stack;
@@ -110,7 +121,7 @@ std::vector<std::vector<std::int32_t>> Clusterer::grow(const VoxelHits& hits) {
         if (k < 0 || group_of[k] >= 0) continue;
         group_of[k] = g;
         groups[g].push_back(k);
-        if (hits.ever_free[k]) stack.push_back(k);
+        if (grows(k, d)) stack.push_back(k);
       }
     }
   }

@@ -1,9 +1,11 @@
 #pragma once
 // Clustering of the dynamic points (the paper's equation 3 at voxel level, with delta one voxel):
-// region growing over the voxels hit this frame, expanding through ever-free ones and taking in
-// one rim of occupied, not ever-free voxels (a person's feet, the part of them in voxels next
-// to a surface). Clusters closer than a separation are merged; clusters wider on the ground than
-// one person are split; clusters that are not person-sized (points, extent, height) are dropped.
+// region growing over the voxels hit this frame, expanding through ever-free ones, upward
+// through young ones (occupied only briefly, EverFreeConfig: a moving body where no ray ever
+// showed the space free), and taking in one rim of other voxels (a person's feet, the part of
+// them in voxels next to a surface). Clusters closer than a separation are merged; clusters
+// wider on the ground than one person are split; clusters that are not person-sized (points,
+// extent, height) are dropped.
 
 #include <cstdint>
 #include <vector>
@@ -68,7 +70,7 @@ struct ClusterConfig {
 };
 
 struct Cluster {
-  std::vector<VoxelIndex> voxels;    ///< the ever-free core and its rim
+  std::vector<VoxelIndex> voxels;    ///< the ever-free and young core and its rim
   std::vector<std::int32_t> points;  ///< indices into the cloud, ascending
   BoundingBox box;                   ///< of the points, world frame
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< mean of the points (equation 4's p-bar)

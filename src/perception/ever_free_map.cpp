@@ -20,6 +20,7 @@ const EverFreeConfig& checked(const EverFreeConfig& c) {
     throw std::invalid_argument("ever_free.temporal_buffer must be in [0, 32766]");
   if (c.burn_in_period < 1 || c.burn_in_period >= kStampHorizon)
     throw std::invalid_argument("ever_free.burn_in_period must be in [1, 32767]");
+  if (c.young_occupied_frames < 0) throw std::invalid_argument("ever_free.young_occupied_frames must be >= 0");
   return c;
 }
 
@@ -91,6 +92,11 @@ VoxelHits EverFreeMap::detect(const PosedCloud& cloud, std::int32_t frame) {
     if (inserted) {
       hits.voxels.push_back(vi);
       hits.ever_free.push_back(v->ever_free ? 1 : 0);
+      // The run of occupied frames goes on only from an occupancy within the temporal buffer
+      // (count_occupancy); a voxel free before this frame is not young but maybe ever-free.
+      const bool occupied = v->last_occupied != kNoStamp && v->last_occupied + config_.temporal_buffer >= now &&
+                            v->occ_counter > 0;
+      hits.young.push_back(occupied && v->occ_counter < config_.young_occupied_frames ? 1 : 0);
       v->last_hit = now;
     }
     hits.point_voxel[i] = index;

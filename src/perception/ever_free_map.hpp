@@ -27,6 +27,7 @@ struct EverFreeConfig {
   int temporal_buffer = 2;           ///< frames
   int burn_in_period = 5;            ///< frames
   int neighbor_connectivity = 26;    ///< 6, 18 or 26 (header: 18)
+  int young_occupied_frames = 10;    ///< frames, see visit()
 
   template <class V>
   void visit(V& v) {
@@ -40,6 +41,15 @@ struct EverFreeConfig {
       "dynamic mark lasts as long");
     v("burn_in_period", burn_in_period,
       "frames a voxel and all its neighbours must be observed and unoccupied to become ever-free");
+    v("young_occupied_frames", young_occupied_frames,
+      "a hit voxel occupied for fewer than this many consecutive frames before this one is "
+      "young: the clustering grows from the ever-free voxels up through it (0: no "
+      "voxel is young). A voxel is seen free only by a ray returning from behind it; against "
+      "an open background (nothing within the MID360's 40 m) only a person's legs, in front of "
+      "the floor, fall in ever-free space, and their body is space first seen when it arrived, "
+      "occupied for the few frames it takes to walk through (Clusterer): 4 at 1.3 m/s through a "
+      "0.2 m voxel and a 0.3 m deep body, 10 at 0.5 m/s. A surface seen for a second is no "
+      "longer young");
     v("neighbor_connectivity", neighbor_connectivity,
       "neighbourhood of the ever-free test and of un-freeing: 6, 18 or 26 (Dynablox YAML 26; "
       "header 18)");
@@ -50,6 +60,9 @@ struct EverFreeConfig {
 struct VoxelHits {
   std::vector<VoxelIndex> voxels;         ///< each voxel once
   std::vector<std::uint8_t> ever_free;    ///< per voxel: 1 if ever-free before this frame
+  /// Per voxel: 1 if its occupancy is young (EverFreeConfig::young_occupied_frames): the
+  /// clustering grows up through it as through ever-free space.
+  std::vector<std::uint8_t> young;
   std::vector<std::int32_t> point_voxel;  ///< per cloud point: index into voxels, -1 if ignored
 };
 

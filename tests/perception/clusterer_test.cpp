@@ -22,6 +22,7 @@ struct Frame {
   void add(const VoxelIndex& v, bool ever_free, int points = 1, Rng* rng = nullptr) {
     hits.voxels.push_back(v);
     hits.ever_free.push_back(ever_free ? 1 : 0);
+    hits.young.push_back(0);
     for (int i = 0; i < points; ++i) {
       Eigen::Vector3f offset = Eigen::Vector3f::Constant(0.5f);
       if (rng) offset = Eigen::Vector3f(static_cast<float>(rng->uniform()), static_cast<float>(rng->uniform()),
@@ -30,6 +31,11 @@ struct Frame {
       cloud.origins.push_back(Eigen::Vector3f::Zero());
       hits.point_voxel.push_back(static_cast<std::int32_t>(hits.voxels.size() - 1));
     }
+  }
+  /// A voxel with one point, occupied for only a few frames.
+  void add_young(const VoxelIndex& v) {
+    add(v, false);
+    hits.young.back() = 1;
   }
 };
 
@@ -247,6 +253,32 @@ TEST(Clusterer, RimIsOneVoxelDeepAndNeedsAnEverFreeSeed) {
   const auto clusters = clusterer.cluster(f.hits, f.cloud, kVoxel);
   ASSERT_EQ(clusters.size(), 1u);
   EXPECT_EQ(as_set(clusters[0].voxels), (VoxelSet{{0, 0, 0}, {1, 0, 0}}));
+}
+
+// A person against an open background: only their legs are in ever-free space; the body above
+// is young (occupied only since it arrived). Growth goes up through it, but not sideways along
+// or down into young space (the floor and wall a person's shadow gives back), which only joins
+// as the rim.
+TEST(Clusterer, GrowthGoesUpThroughYoungVoxelsNotAlongThem) {
+  Frame f;
+  f.add({0, 0, 0}, true);  // legs
+  f.add({0, 0, 1}, true);
+  for (int z = 2; z <= 8; ++z) f.add_young({0, 0, z});  // the body
+  f.add({1, 0, 5}, false);  // an arm in older space: the rim
+  f.add_young({0, 1, 0});   // young floor beside the legs: the rim
+  f.add_young({0, 2, 0});   // young floor beyond it: not grown along
+  f.add_young({0, 0, -1});  // young space under the legs: the rim
+  f.add_young({0, 0, -2});  // and under it: not grown down
+  Clusterer clusterer(unfiltered());
+  const auto clusters = clusterer.cluster(f.hits, f.cloud, kVoxel);
+  ASSERT_EQ(clusters.size(), 1u);
+  VoxelSet expected{{1, 0, 5}, {0, 1, 0}, {0, 0, -1}};
+  for (int z = 0; z <= 8; ++z) expected.insert({0, 0, z});
+  EXPECT_EQ(as_set(clusters[0].voxels), expected);
+  // Without an ever-free seed nothing grows, however young.
+  Frame alone;
+  for (int z = 2; z <= 8; ++z) alone.add_young({5, 5, z});
+  EXPECT_TRUE(clusterer.cluster(alone.hits, alone.cloud, kVoxel).empty());
 }
 
 TEST(Clusterer, DefaultFiltersKeepPersonSizedClusters) {

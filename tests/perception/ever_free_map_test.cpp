@@ -250,6 +250,41 @@ TEST(EverFreeMap, DetectionJudgesAFrameAgainstEarlierFramesOnly) {
   EXPECT_EQ(h.last_hit(kCenter), 11);
 }
 
+// A voxel occupied for only a few frames is young at detection (a body walking through space
+// no ray ever showed free); one occupied for young_occupied_frames or more is not (a surface),
+// nor is one free before the frame (that one may be ever-free instead).
+TEST(EverFreeMap, DetectionTellsYoungOccupancyFromOld) {
+  EverFreeConfig cfg;
+  cfg.young_occupied_frames = 4;
+  History h(cfg);
+  h.observe_free(0, 9);
+  const VoxelIndex body(4, 4, 6), free_one(4, 4, 2);
+  const Eigen::Vector3f at_body = voxel_center(body, 0.2f);
+  for (int f = 0; f < 12; ++f) {
+    // Before frame f the body voxel has been hit in frames 0..f-1: f occupied frames in a row.
+    const VoxelHits hits = h.ever_free_map().detect(points_at({at_body}), f);
+    ASSERT_EQ(hits.young.size(), 1u);
+    EXPECT_EQ(hits.young[0], f >= 1 && f < 4 ? 1 : 0) << f;
+    h.update(f);
+  }
+  // Occupancy that stopped longer than the temporal buffer ago is over, and space that was free
+  // until this frame is not young (it may be ever-free instead).
+  for (int f = 12; f < 15; ++f) h.update(f);
+  const VoxelHits later = h.ever_free_map().detect(points_at({at_body, voxel_center(free_one, 0.2f)}), 15);
+  ASSERT_EQ(later.young.size(), 2u);
+  EXPECT_EQ(later.young[0], 0) << "free for 3 frames";
+  EXPECT_EQ(later.young[1], 0);
+  EXPECT_EQ(later.ever_free[1], 1);
+
+  cfg.young_occupied_frames = 0;
+  History none(cfg);
+  none.observe_free(0, 9);
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_EQ(none.ever_free_map().detect(points_at({at_body}), f).young[0], 0) << "0 makes no voxel young";
+    none.update(f);
+  }
+}
+
 // Voxels keep frames in 16 bits relative to their block (Block::prepare_stamps); frames a
 // multiple of 65536 apart, or any number of frames without touching a block, must change no
 // decision: a hit, the temporal buffer and the burn-in read the true distance in frames.
