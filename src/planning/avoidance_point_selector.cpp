@@ -16,6 +16,7 @@ const char* to_string(AvoidanceOutcome outcome) {
     case AvoidanceOutcome::kFallbackRetreatAlongPath: return "fallback: retreat along the way the robot came";
     case AvoidanceOutcome::kFallbackAwayFromPeople: return "fallback: retreat away from the people";
     case AvoidanceOutcome::kFallbackStay: return "fallback: stay";
+    case AvoidanceOutcome::kKeptOnGoalSide: return "kept: nothing feasible on the goal's side";
   }
   return "unknown";
 }
@@ -28,10 +29,11 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
     throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
       !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) || !non_negative(c.fallback_lane) ||
+      !non_negative(c.oncoming_speed) ||
       !(c.people_potential_saturation >= 0.0))
     throw std::invalid_argument(
-        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance and fallback_lane "
-        "must be >= 0");
+        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance, fallback_lane "
+        "and oncoming_speed must be >= 0");
 }
 
 AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, const PotentialField& field,
@@ -199,6 +201,25 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
   choice.message = why.str();
 }
 
+std::optional<AvoidancePointSelector::GoalSide> AvoidancePointSelector::goal_side(const AvoidanceGoal& goal,
+                                                                                 const AvoidanceRequest& request) const {
+  if (goal.held_cycles == 0) return std::nullopt;
+  const prediction::PredictedPerson* nearest = nullptr;
+  for (const prediction::PredictedPerson& person : request.people) {
+    if (!person.position.allFinite() || !person.velocity.allFinite()) continue;
+    if (person.velocity.norm() < config_.oncoming_speed || person.velocity.dot(request.robot - person.position) <= 0.0)
+      continue;
+    if (!nearest || (person.position - request.robot).norm() < (nearest->position - request.robot).norm())
+      nearest = &person;
+  }
+  if (!nearest) return std::nullopt;
+  const Eigen::Vector2d along = nearest->velocity.normalized();
+  const Eigen::Vector2d left(-along.y(), along.x());
+  const double offset = (goal.position - nearest->position).dot(left);
+  if (std::abs(offset) < 1e-6) return std::nullopt;
+  return GoalSide{nearest->position, offset > 0.0 ? left : Eigen::Vector2d(-left)};
+}
+
 AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, const PotentialField& field,
                                                const AvoidanceRequest& request) const {
   AvoidanceChoice choice;
@@ -219,12 +240,40 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
   } else {
     sample_direct(costmap, field, request, choice);
   }
+  // While x_g holds a side step whose side is out of reach, x* stays on x_g's side of the
+  // nearest oncoming person's path. Near a person, feasibility flickers with their estimated
+  // heading: by the corridor's wall only a handful of samples are feasible, on one side one
+  // cycle and on the other the next, and x* swapped sides while x_g held its own. The robot,
+  // commanded back and forth, stayed in the middle of the corridor (non_yielding, full
+  // perception, seed 20: for 3 s, until the person walked into it). The previous x* is kept only
+  // while still feasible: in a crowd, other people walk into it.
+  const std::optional<GoalSide> side = goal_side(field.goal(), request);
+  const auto on_goal_side = [&](const Eigen::Vector2d& x) { return !side || side->holds(x); };
+  int across = 0;
+  for (const AvoidanceCandidate& c : choice.candidates) across += on_goal_side(c.position) ? 0 : 1;
+  if (side && across > 0 && across == static_cast<int>(choice.candidates.size()) && request.previous_point &&
+      request.previous_point->allFinite() && on_goal_side(*request.previous_point) &&
+      field.feasible(*request.previous_point) && field.path_feasible(request.robot, *request.previous_point)) {
+    choice.outcome = AvoidanceOutcome::kKeptOnGoalSide;
+    choice.point = *request.previous_point;
+    choice.path = {request.robot, choice.point};
+    std::ostringstream why;
+    why << "x* kept at (" << choice.point.x() << ", " << choice.point.y() << "): none of the "
+        << choice.candidates.size() << " feasible candidates lies on the goal's side of the nearest oncoming path";
+    choice.message = why.str();
+    return choice;
+  }
   if (choice.candidates.empty()) {
     fall_back(request, choice);
     return choice;
   }
-  const auto best = std::max_element(choice.candidates.begin(), choice.candidates.end(),
-                                     [](const auto& a, const auto& b) { return a.score < b.score; });
+  // The best on x_g's side if there is one there, else the best of all.
+  const bool some_on_side = across < static_cast<int>(choice.candidates.size());
+  const auto best = std::max_element(choice.candidates.begin(), choice.candidates.end(), [&](const auto& a, const auto& b) {
+    const bool a_in = !some_on_side || on_goal_side(a.position), b_in = !some_on_side || on_goal_side(b.position);
+    if (a_in != b_in) return b_in;
+    return a.score < b.score;
+  });
   choice.best = static_cast<int>(best - choice.candidates.begin());
   choice.outcome = AvoidanceOutcome::kSelected;
   choice.point = best->position;

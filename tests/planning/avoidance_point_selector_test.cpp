@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -195,6 +197,60 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   EXPECT_STRNE(to_string(stay.outcome), "unknown");
 }
 
+TEST(AvoidanceScene, WhileTheGoalHoldsItsSideXStarStaysThere) {
+  // A person walking at the robot along y = 0, 8 m away; the encounter's side step was to the
+  // robot's right (y < 0), where a wall with a shallow recess leaves too little room for a side
+  // step, so the goal rule holds that side (side_switch_cycles). The recess still has a few
+  // feasible cells; x* stays in them instead of crossing the person's path to the open left.
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, -0.5, -0.1);
+  test::fill(scene.known, 0.5, -10.0, 10.0, -0.1);
+  test::fill(scene.known, -0.5, -10.0, 0.5, -0.8);
+  scene.robot = {0.0, 0.3};
+  scene.people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
+  scene.costmap.update(scene.robot, &scene.known, {}, scene.people);
+  const AvoidanceGoal previous_goal{{0.0, -1.2}, GoalRule::kBeside};
+  scene.field.compute(scene.costmap, scene.people, previous_goal);
+  ASSERT_LT(scene.field.goal().position.y(), 0.0) << "the goal rule no longer holds the side";
+  ASSERT_GT(scene.field.goal().held_cycles, 0);
+  AvoidanceRequest request;
+  request.robot = scene.robot;
+  request.people = scene.people;
+  request.previous_point = Eigen::Vector2d(0.0, -0.3);
+  ASSERT_TRUE(scene.field.feasible(*request.previous_point) &&
+              scene.field.path_feasible(scene.robot, *request.previous_point));
+  const AvoidancePointSelector selector(scene.config);
+  const AvoidanceChoice held = selector.select(scene.costmap, scene.field, request);
+  EXPECT_LT(held.point.y(), 0.0) << held.message;
+  const bool sampled_in_recess = std::any_of(held.candidates.begin(), held.candidates.end(),
+                                             [](const AvoidanceCandidate& c) { return c.position.y() < 0.0; });
+  EXPECT_EQ(held.outcome, sampled_in_recess ? AvoidanceOutcome::kSelected : AvoidanceOutcome::kKeptOnGoalSide)
+      << held.message;
+  // Few samples, none in the recess: the previous x*, still feasible there, is kept.
+  AvoidancePointConfig few = scene.config;
+  few.samples = 20;
+  const AvoidanceChoice kept = AvoidancePointSelector(few).select(scene.costmap, scene.field, request);
+  ASSERT_FALSE(kept.candidates.empty());
+  ASSERT_TRUE(std::none_of(kept.candidates.begin(), kept.candidates.end(),
+                           [](const AvoidanceCandidate& c) { return c.position.y() < 0.0; }));
+  EXPECT_EQ(kept.outcome, AvoidanceOutcome::kKeptOnGoalSide) << kept.message;
+  EXPECT_EQ(kept.point, *request.previous_point);
+  EXPECT_NE(kept.message.find("goal's side"), std::string::npos) << kept.message;
+  // A previous x* that is no longer feasible is not kept: the best candidate is taken, across.
+  request.previous_point = Eigen::Vector2d(0.4, -0.3);
+  ASSERT_FALSE(scene.field.feasible(*request.previous_point));
+  const AvoidanceChoice moved = AvoidancePointSelector(few).select(scene.costmap, scene.field, request);
+  EXPECT_EQ(moved.outcome, AvoidanceOutcome::kSelected) << moved.message;
+  EXPECT_GT(moved.point.y(), 0.0);
+  // Without the hold (a fresh encounter), x* is the best candidate wherever it lies.
+  scene.field.compute(scene.costmap, scene.people);
+  ASSERT_EQ(scene.field.goal().held_cycles, 0);
+  request.previous_point.reset();
+  const AvoidanceChoice fresh = selector.select(scene.costmap, scene.field, request);
+  EXPECT_EQ(fresh.outcome, AvoidanceOutcome::kSelected) << fresh.message;
+  EXPECT_GT(fresh.point.y(), 0.0);
+}
+
 TEST(AvoidanceScene, APersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
   // The whole chain from measurements: a person passing 3 m to the side of the idle robot.
   prediction::Predictor predictor;
@@ -297,6 +353,9 @@ TEST(AvoidancePointSelector, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
   config = {};
   config.fallback_lane = -0.1;
+  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
+  config = {};
+  config.oncoming_speed = kNaN;
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
 }
 
