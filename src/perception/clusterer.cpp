@@ -87,22 +87,21 @@ Clusterer::Clusterer(const ClusterConfig& config)
     : config_(checked(config)), neighbors_(neighbor_offsets(config.connectivity)) {}
 
 // Seeds are the ever-free voxels hit this frame. Growth continues through ever-free voxels and
-// up through young ones, and stops at the first voxel it cannot go on through: that voxel joins
-// as the rim.
+// up and down through young ones, and stops at the first voxel it cannot go on through: that
+// voxel joins as the rim.
 std::vector<std::vector<std::int32_t>> Clusterer::grow(const VoxelHits& hits) {
   const auto n = static_cast<std::int32_t>(hits.voxels.size());
   index_.reset(hits.voxels.size());
   for (std::int32_t i = 0; i < n; ++i) index_.try_emplace(pack_key(hits.voxels[i]), i);
 
-  // Young voxels are grown through only upward: a body stands on its legs, while static space
-  // that a person hid from view reappears young and lies along or below them (the floor and
-  // wall in their shadow). Grown down and sideways too, the clusters took in pieces of the
-  // shadowed floor and the wall behind, and in stationary_single the velocity RMSE rose from
-  // 0.079 to 0.116 m/s (pointwise poses). Hand-built hits may leave `young` empty: none is young.
+  // Young voxels are grown through only up and down: a body stands on its legs, while static
+  // space that a person hid from view reappears young and spreads along the ground (the floor
+  // and wall in their shadow). Grown sideways too, clusters took in the shadowed floor and the
+  // wall behind (precision 0.966 in corridor_multi). Hand-built hits may leave `young` empty:
+  // then none is young.
   const auto grows = [&](std::int32_t k, const VoxelIndex& step) {
     return hits.ever_free[k] ||
-           (step.x() == 0 && step.y() == 0 && step.z() > 0 && k < static_cast<std::int32_t>(hits.young.size()) &&
-            hits.young[k]);
+           (step.x() == 0 && step.y() == 0 && k < static_cast<std::int32_t>(hits.young.size()) && hits.young[k]);
   };
   std::vector<std::int32_t> group_of(hits.voxels.size(), -1);
   std::vector<std::vector<std::int32_t>> groups;

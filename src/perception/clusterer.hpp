@@ -1,6 +1,6 @@
 #pragma once
 // Clustering of the dynamic points (the paper's equation 3 at voxel level, with delta one voxel):
-// region growing over the voxels hit this frame, expanding through ever-free ones, upward
+// region growing over the voxels hit this frame, expanding through ever-free ones, up and down
 // through young ones (occupied only briefly, EverFreeConfig: a moving body where no ray ever
 // showed the space free), and taking in one rim of other voxels (a person's feet, the part of
 // them in voxels next to a surface). Clusters closer than a separation are merged; clusters

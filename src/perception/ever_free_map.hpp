@@ -43,7 +43,7 @@ struct EverFreeConfig {
       "frames a voxel and all its neighbours must be observed and unoccupied to become ever-free");
     v("young_occupied_frames", young_occupied_frames,
       "a hit voxel occupied for fewer than this many consecutive frames before this one is "
-      "young: the clustering grows from the ever-free voxels up through it (0: no "
+      "young: the clustering grows from the ever-free voxels up and down through it (0: no "
       "voxel is young). A voxel is seen free only by a ray returning from behind it; against "
       "an open background (nothing within the MID360's 40 m) only a person's legs, in front of "
       "the floor, fall in ever-free space, and their body is space first seen when it arrived, "
@@ -61,7 +61,7 @@ struct VoxelHits {
   std::vector<VoxelIndex> voxels;         ///< each voxel once
   std::vector<std::uint8_t> ever_free;    ///< per voxel: 1 if ever-free before this frame
   /// Per voxel: 1 if its occupancy is young (EverFreeConfig::young_occupied_frames): the
-  /// clustering grows up through it as through ever-free space.
+  /// clustering grows up and down through it as through ever-free space.
   std::vector<std::uint8_t> young;
   std::vector<std::int32_t> point_voxel;  ///< per cloud point: index into voxels, -1 if ignored
 };

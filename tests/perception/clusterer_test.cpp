@@ -256,9 +256,9 @@ TEST(Clusterer, RimIsOneVoxelDeepAndNeedsAnEverFreeSeed) {
 }
 
 // A person against an open background: only their legs are in ever-free space; the body above
-// is young (occupied only since it arrived). Growth goes up through it, but not sideways along
-// or down into young space (the floor and wall a person's shadow gives back), which only joins
-// as the rim.
+// is young (occupied only since it arrived). Growth goes up and down through it, but not
+// sideways along young space (the floor and wall a person's shadow gives back), which only
+// joins as the rim.
 TEST(Clusterer, GrowthGoesUpThroughYoungVoxelsNotAlongThem) {
   Frame f;
   f.add({0, 0, 0}, true);  // legs
@@ -267,12 +267,13 @@ TEST(Clusterer, GrowthGoesUpThroughYoungVoxelsNotAlongThem) {
   f.add({1, 0, 5}, false);  // an arm in older space: the rim
   f.add_young({0, 1, 0});   // young floor beside the legs: the rim
   f.add_young({0, 2, 0});   // young floor beyond it: not grown along
-  f.add_young({0, 0, -1});  // young space under the legs: the rim
-  f.add_young({0, 0, -2});  // and under it: not grown down
+  f.add_young({0, 0, -1});  // young space under the legs: grown down through
+  f.add_young({1, 0, -1});  // beside it: the rim
+  f.add_young({2, 0, -1});  // and beyond: not grown along
   Clusterer clusterer(unfiltered());
   const auto clusters = clusterer.cluster(f.hits, f.cloud, kVoxel);
   ASSERT_EQ(clusters.size(), 1u);
-  VoxelSet expected{{1, 0, 5}, {0, 1, 0}, {0, 0, -1}};
+  VoxelSet expected{{1, 0, 5}, {0, 1, 0}, {0, 0, -1}, {1, 0, -1}};
   for (int z = 0; z <= 8; ++z) expected.insert({0, 0, z});
   EXPECT_EQ(as_set(clusters[0].voxels), expected);
   // Without an ever-free seed nothing grows, however young.
