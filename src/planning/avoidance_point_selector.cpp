@@ -29,11 +29,10 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
     throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
       !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) || !non_negative(c.fallback_lane) ||
-      !non_negative(c.oncoming_speed) ||
       !(c.people_potential_saturation >= 0.0))
     throw std::invalid_argument(
-        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance, fallback_lane "
-        "and oncoming_speed must be >= 0");
+        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance and fallback_lane "
+        "must be >= 0");
 }
 
 AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, const PotentialField& field,
@@ -201,25 +200,6 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
   choice.message = why.str();
 }
 
-std::optional<AvoidancePointSelector::GoalSide> AvoidancePointSelector::goal_side(const AvoidanceGoal& goal,
-                                                                                 const AvoidanceRequest& request) const {
-  if (goal.held_cycles == 0) return std::nullopt;
-  const prediction::PredictedPerson* nearest = nullptr;
-  for (const prediction::PredictedPerson& person : request.people) {
-    if (!person.position.allFinite() || !person.velocity.allFinite()) continue;
-    if (person.velocity.norm() < config_.oncoming_speed || person.velocity.dot(request.robot - person.position) <= 0.0)
-      continue;
-    if (!nearest || (person.position - request.robot).norm() < (nearest->position - request.robot).norm())
-      nearest = &person;
-  }
-  if (!nearest) return std::nullopt;
-  const Eigen::Vector2d along = nearest->velocity.normalized();
-  const Eigen::Vector2d left(-along.y(), along.x());
-  const double offset = (goal.position - nearest->position).dot(left);
-  if (std::abs(offset) < 1e-6) return std::nullopt;
-  return GoalSide{nearest->position, offset > 0.0 ? left : Eigen::Vector2d(-left)};
-}
-
 AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, const PotentialField& field,
                                                const AvoidanceRequest& request) const {
   AvoidanceChoice choice;
@@ -247,8 +227,8 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
   // commanded back and forth, stayed in the middle of the corridor (non_yielding, full
   // perception, seed 20: for 3 s, until the person walked into it). The previous x* is kept only
   // while still feasible: in a crowd, other people walk into it.
-  const std::optional<GoalSide> side = goal_side(field.goal(), request);
-  const auto on_goal_side = [&](const Eigen::Vector2d& x) { return !side || side->holds(x); };
+  const std::optional<HalfPlane>& side = field.goal().held_side;
+  const auto on_goal_side = [&](const Eigen::Vector2d& x) { return !side || side->violation(x) <= 0.0; };
   int across = 0;
   for (const AvoidanceCandidate& c : choice.candidates) across += on_goal_side(c.position) ? 0 : 1;
   if (side && across > 0 && across == static_cast<int>(choice.candidates.size()) && request.previous_point &&

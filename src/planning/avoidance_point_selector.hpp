@@ -27,7 +27,7 @@
 // is not found only as well as the samples happen to fall (in a corridor most of the local map's
 // samples land beyond the walls).
 //
-// While x_g holds a side step whose side is out of reach (AvoidanceGoal::held_cycles), x* is
+// While x_g holds a side step whose side is out of reach (AvoidanceGoal::held_side), x* is
 // taken from the candidates on x_g's side of the nearest oncoming person's path; with every
 // feasible candidate across it, the previous x* is kept if it lies on that side and is still
 // feasible and reachable.
@@ -65,9 +65,6 @@ struct AvoidancePointConfig {
   /// The people's part of U in Q is capped at this (see score()).
   double people_potential_saturation = 2.0;
   double fallback_distance = 1.0;   ///< m, how far a fallback retreats
-  /// People at least this fast count as oncoming for the side x* keeps while x_g holds its own
-  /// (as AvoidanceGoalConfig::min_speed).
-  double oncoming_speed = 0.2;      ///< m/s
   /// The way back counts as leading into the way of someone catching up from behind (coming
   /// closer, walking the way the robot faces) when its end lies nearer to them than the robot
   /// does and within this of the line they walk ahead of them: the Go1's 0.15 m half width
@@ -89,8 +86,6 @@ struct AvoidancePointConfig {
     v("people_potential_saturation", people_potential_saturation,
       "the people's repulsion U_rep counts in Q (equation 8) up to this value");
     v("fallback_distance", fallback_distance, "how far the fallback retreats when nothing is feasible, m");
-    v("oncoming_speed", oncoming_speed,
-      "people at least this fast count as oncoming when x* keeps the side x_g holds of their path, m/s");
     v("fallback_lane", fallback_lane,
       "the way back is not taken when it ends nearer to someone catching up from behind and within this of their "
       "path ahead, m");
@@ -165,14 +160,6 @@ class AvoidancePointSelector {
   void sample_tree(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
                    AvoidanceChoice& choice) const;
   void fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const;
-  /// The side of the nearest oncoming person's path that x_g lies on while it holds its side
-  /// (none otherwise, or without an oncoming person).
-  struct GoalSide {
-    Eigen::Vector2d point;   ///< on the path line
-    Eigen::Vector2d normal;  ///< unit, toward x_g's side
-    bool holds(const Eigen::Vector2d& x) const { return (x - point).dot(normal) >= 0.0; }
-  };
-  std::optional<GoalSide> goal_side(const AvoidanceGoal& goal, const AvoidanceRequest& request) const;
 
   AvoidancePointConfig config_;
 };

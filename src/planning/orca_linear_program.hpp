@@ -26,16 +26,9 @@
 #include <span>
 #include <vector>
 
+#include "planning/half_plane.hpp"
+
 namespace stepaside::planning {
-
-/// The admissible velocities {v : normal . (v - point) >= 0}; normal has unit length.
-struct HalfPlane {
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();
-  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
-
-  /// How far v lies outside (> 0) or inside (< 0).
-  double violation(const Eigen::Vector2d& v) const { return normal.dot(point - v); }
-};
 
 /// The 2D program over `half_planes` in their given order. With `direction` false the result is
 /// the admissible point nearest `target`; with it true, the admissible point farthest along the

@@ -160,8 +160,16 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
       }
       // The encounter's side is out of reach: keep its goal for a few cycles before giving it
       // up, since its reach flickers with the person's estimated heading.
-      if (variant == first && previous->held_cycles + 1 < config.side_switch_cycles)
-        return {previous->position, previous->rule, previous->held_cycles + 1};
+      if (variant == first && previous->held_cycles + 1 < config.side_switch_cycles) {
+        AvoidanceGoal held{previous->position, previous->rule, previous->held_cycles + 1};
+        if (nearest) {
+          const Eigen::Vector2d left(-nearest->along.y(), nearest->along.x());
+          const double offset = (held.position - nearest->from).dot(left);
+          if (std::abs(offset) > 1e-6)
+            held.held_side = HalfPlane{nearest->from, offset > 0.0 ? left : Eigen::Vector2d(-left)};
+        }
+        return held;
+      }
     }
   } else {
     for (const int variant : {first, 1 - first})

@@ -37,6 +37,7 @@
 #include <optional>
 #include <span>
 
+#include "planning/half_plane.hpp"
 #include "prediction/predicted_person.hpp"
 
 namespace stepaside::planning {
@@ -113,6 +114,9 @@ struct AvoidanceGoal {
   /// Cycles in a row this side step has been kept although its side was out of reach
   /// (AvoidanceGoalConfig::side_switch_cycles).
   int held_cycles = 0;
+  /// While held: the side of the nearest oncoming person's path line that x_g lies on (none
+  /// without an oncoming person). The avoidance point selector keeps x* there.
+  std::optional<HalfPlane> held_side = std::nullopt;
 };
 
 /// Places x_g by the rule of the file comment. `reachable(x)` says whether the robot can go

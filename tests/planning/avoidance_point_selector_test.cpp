@@ -213,6 +213,7 @@ TEST(AvoidanceScene, WhileTheGoalHoldsItsSideXStarStaysThere) {
   scene.field.compute(scene.costmap, scene.people, previous_goal);
   ASSERT_LT(scene.field.goal().position.y(), 0.0) << "the goal rule no longer holds the side";
   ASSERT_GT(scene.field.goal().held_cycles, 0);
+  ASSERT_TRUE(scene.field.goal().held_side.has_value());
   AvoidanceRequest request;
   request.robot = scene.robot;
   request.people = scene.people;
@@ -245,6 +246,7 @@ TEST(AvoidanceScene, WhileTheGoalHoldsItsSideXStarStaysThere) {
   // Without the hold (a fresh encounter), x* is the best candidate wherever it lies.
   scene.field.compute(scene.costmap, scene.people);
   ASSERT_EQ(scene.field.goal().held_cycles, 0);
+  ASSERT_FALSE(scene.field.goal().held_side.has_value());
   request.previous_point.reset();
   const AvoidanceChoice fresh = selector.select(scene.costmap, scene.field, request);
   EXPECT_EQ(fresh.outcome, AvoidanceOutcome::kSelected) << fresh.message;
@@ -353,9 +355,6 @@ TEST(AvoidancePointSelector, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
   config = {};
   config.fallback_lane = -0.1;
-  EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
-  config = {};
-  config.oncoming_speed = kNaN;
   EXPECT_THROW(AvoidancePointSelector{config}, std::invalid_argument);
 }
 
