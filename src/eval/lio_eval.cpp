@@ -9,6 +9,7 @@
 
 #include "core/cpu_time.hpp"
 #include "core/statistics.hpp"
+#include "eval/json_number.hpp"
 #include "eval/lio_report.hpp"
 #include "eval/progress.hpp"
 #include "eval/sim_run.hpp"
@@ -23,7 +24,6 @@ namespace {
 
 constexpr double kRpeDistance = 10.0;  // m
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 struct Rpe {
   double trans = NAN, rot_deg = NAN;

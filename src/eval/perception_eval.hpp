@@ -3,26 +3,9 @@
 // scored against ground truth on a simulated scenario, or run over a real scan sequence with
 // poses (KITTI velodyne .bin files), writing perception.json and, for scenarios, report.html.
 //
-// Scenario scoring (issue 4):
-// - point level: the points 0.5-20 m from the sensor; truth "dynamic" = on a person who is
-//   moving (faster than `moving_speed`); points of standing people and label -1 are not scored
-//   (a standing person is static space to a free-space test); precision, recall, IoU over all
-//   scored points of all frames from `score_from` on;
-// - object level: each frame, moving people with at least `min_points_in_view` points in range
-//   are paired with the confirmed tracks seen this frame by a gated assignment on ground-plane
-//   distance (`match_distance`). detection_rate = paired / in view; a confirmed track that is
-//   paired in fewer than half of the frames it is seen in is a false track (a frame in which it
-//   lies within match_distance of a person with too few points to be in view counts as
-//   paired); id_switches counts
-//   the changes of track id paired with a person; velocity_rmse_mps is over the pairs of
-//   people walking steadily at a walking speed (the issue's "people walking at 1-1.5 m/s":
-//   true speed in [walking_speed_min, walking_speed_max] and true velocity within
-//   `steady_velocity_change` of what it was `steady_window` ago, so a person pushed aside by a
-//   robot walking into them is not "walking"); details.velocity_rmse_all_mps is over every pair;
-//   first_detection_latency_s is, worst over people, the time from the first frame a person is
-//   moving in view to their first pairing;
-// - timing: CPU time of the perception step per frame (thread CPU clock: the figure does not
-//   depend on what else the machine runs).
+// Scenario scoring (issue 4): the figures and their rules are in perception_scorer.hpp. The
+// timing is the CPU time of the perception step per frame (thread CPU clock: the figure does
+// not depend on what else the machine runs).
 
 #include <nlohmann/json.hpp>
 

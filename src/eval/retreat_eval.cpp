@@ -7,13 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "eval/json_number.hpp"
 #include "planning/timed_elastic_band.hpp"
 #include "sim/simulator.hpp"
 
 namespace stepaside::eval {
 namespace {
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 // The corridor along x, its walls 0.2 m thick, the robot at the origin facing +x.
 OccupancyGrid corridor_map(const RetreatEvalConfig& c) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/segment.hpp"
+#include "eval/json_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +16,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-nlohmann::json number_or_null(const std::optional<double>& v) { return v ? number_or_null(*v) : nlohmann::json(); }
 
 
 std::vector<Eigen::Vector2d> path_of(const std::vector<TraceSample>& trace, std::size_t person) {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/statistics.hpp"
+#include "eval/json_number.hpp"
 #include "eval/pipeline_controller.hpp"
 #include "eval/progress.hpp"
 #include "eval/run_metrics.hpp"
@@ -42,8 +43,6 @@ std::unique_ptr<sim::Controller> make_controller(const std::string& name, const 
 }
 
 namespace {
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 nlohmann::json recording_meta(const sim::Scenario& sc, const sim::Simulator& sim, const std::string& controller) {
   auto pose_json = [](const Pose3& p) {
