@@ -16,6 +16,7 @@ sensor: {model: mid360}
 humans:
   # stands 1.9 m behind the robot's start, by the corridor's end wall (x = -2): outside the
   # robot's 1.2 m conflict radius also with the suite's offsets of both, so the only encounter
-  # is the overtaking. Sets off once the robot is ~2 m ahead; at 1.5 m/s against the robot's
-  # 0.8 m/s it catches up about 6 s later, near x = 8
-  - {model: social_force, start: [-1.4, 0.1], goal: [23.5, 0.1], speed: 1.5, start_time: 3.0}
+  # is the overtaking. Sets off once the robot, which stands for its 2 s warm-up
+  # (pipeline.perception_warm_up), is ~2 m ahead; at 1.5 m/s against the robot's 0.8 m/s it
+  # catches up about 6 s later, near x = 8
+  - {model: social_force, start: [-1.4, 0.1], goal: [23.5, 0.1], speed: 1.5, start_time: 5.0}

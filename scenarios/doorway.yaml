@@ -15,9 +15,10 @@ robot:
 sensor: {model: mid360}
 humans:
   # through the door's centre; at 1.2 m/s the person reaches it 4.2 s after starting, when the
-  # robot at 0.8 m/s is about 1 m short of it
+  # robot at 0.8 m/s, which set off after its 2 s warm-up (pipeline.perception_warm_up), is
+  # about 1 m short of it
   - {model: social_force, start: [5.0, 0.4], waypoints: [[1.0, 0.0], [-1.0, 0.0]], goal: [-5.0, -2.5], speed: 1.2,
-     start_time: 1.5}
+     start_time: 3.5}
 # The wall force acts away from the nearest wall cell only. On the door's centre line both jambs
 # are equally near, so it points straight back at the walker, and with the default range (0.2 m)
 # it balances the pull to the goal 0.3 m before the door: the walker would stand there forever.

@@ -16,5 +16,6 @@ robot:
 sensor: {model: mid360}
 humans:
   # at 1.2 m/s from y = -5.3 the person is at the robot's line 4.4 s after starting, when a robot
-  # at its nominal 0.8 m/s is about 1 m short of the crossing point
-  - {model: social_force, start: [0.5, -5.3], goal: [0.5, 5.3], speed: 1.2, start_time: 3.5}
+  # at its nominal 0.8 m/s that set off after its 2 s warm-up (pipeline.perception_warm_up) is
+  # about 1 m short of the crossing point
+  - {model: social_force, start: [0.5, -5.3], goal: [0.5, 5.3], speed: 1.2, start_time: 5.5}

@@ -35,8 +35,7 @@ FullPerception::FullPerception(const PipelineConfig& config, double reach)
       T_base_imu_(config.lio.extrinsics.T_imu_base().inverse()),
       reach_(reach),
       min_height_(config.costmap.min_obstacle_height),
-      max_height_(config.costmap.max_obstacle_height),
-      warm_up_(config.perception_warm_up) {}
+      max_height_(config.costmap.max_obstacle_height) {}
 
 bool FullPerception::push_imu(const ImuSample& s) {
   if (!std::isfinite(s.stamp) || !s.gyro.allFinite() || !s.accel.allFinite() || s.stamp <= newest_imu_) {
@@ -99,11 +98,7 @@ void FullPerception::process_frame(const PointFrame& frame, Time end) {
       stop_reason_ = fmt::format("odometry diverged: {}", odometry.health_message);
       return;
     case lio::OdometryHealth::kTracking:
-      if (std::isnan(first_pose_)) first_pose_ = end;
-      if (end - first_pose_ < warm_up_)
-        stop_reason_ = fmt::format("perception warming up: {:.1f} of {:.1f} s", end - first_pose_, warm_up_);
-      else
-        stop_reason_.clear();
+      stop_reason_.clear();
       break;
   }
   take_odometry(odometry);

@@ -11,13 +11,12 @@
 // has reached its end, or until a newer frame arrives (the IMU fell silent; the odometry
 // bridges the gap and the Pipeline's watchdog stops the robot on the stale IMU anyway).
 //
-// Until the odometry has a pose (a static period, or set_initial_pose), for perception_warm_up
-// after that while the free-space test learns what is free, and after a frame that failed its
-// health checks, stop_reason() says why and the robot stands.
+// Until the odometry has a pose (a static period, or set_initial_pose), and after a frame that
+// failed its health checks, stop_reason() says why and the robot stands (and then, while the
+// free-space test learns what is free, for the Pipeline's perception_warm_up).
 
 #include <cstdint>
 #include <deque>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,8 +80,6 @@ class FullPerception final : public PerceptionFrontEnd {
   perception::PerceptionStep step_;
   Pose3 T_base_imu_;
   double reach_, min_height_, max_height_;
-  double warm_up_;
-  Time first_pose_ = std::numeric_limits<double>::quiet_NaN();  ///< end of the first tracked frame
 
   std::deque<ImuSample> imu_;      ///< received, not yet given to the odometry
   std::deque<PointFrame> frames_;  ///< received, waiting for the IMU to cover them

@@ -315,6 +315,11 @@ Command Pipeline::step(Time t) {
   std::optional<std::string> stop = watchdog_.stale(t);
   if (!stop && !perception_->stop_reason().empty()) stop = perception_->stop_reason();
   if (!stop && perception_->trajectory().empty()) stop = "no pose yet: stopped";
+  if (!stop) {
+    if (!first_pose_time_) first_pose_time_ = t;
+    if (const double since = t - *first_pose_time_; since < config_.perception_warm_up)
+      stop = fmt::format("perception warming up: {:.1f} of {:.1f} s", since, config_.perception_warm_up);
+  }
   if (stop) {
     diagnostics_.stop_reason = *stop;
     teb_.clear();

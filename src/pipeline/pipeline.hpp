@@ -101,6 +101,7 @@ class Pipeline {
   bool proactive_;
 
   std::unordered_map<prediction::TrackId, Time> last_seen_;
+  std::optional<Time> first_pose_time_;  ///< the first cycle with a pose (perception_warm_up)
   std::vector<Eigen::Vector2d> came_from_;
   std::optional<Eigen::Vector2d> previous_avoidance_point_;
   std::optional<planning::AvoidanceGoal> previous_field_goal_;  ///< x_g of the last cycle, same encounter

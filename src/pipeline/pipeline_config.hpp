@@ -33,13 +33,15 @@ struct PipelineConfig {
   /// social-navigation literature's baseline), never yielding on purpose either.
   std::string strategy = "proactive";
   double sensor_timeout = 0.3;   ///< s
-  /// Full perception: the robot stands for this long from the odometry's first pose, while the
+  /// The robot stands for this long from its first pose. Full perception needs it while the
   /// free-space test learns which space is free (a voxel is ever-free after
   /// detector.ever_free.burn_in_period frames, and the MID360's rosette takes several frames
   /// to cover its field of view). Driving off at once, the robot walked blind: in crowd_replay
   /// people 8 m away at the start were first tracked 1.3-3.0 s later, 2-6 m away, and 7 of 60
   /// runs ended in contact with them. (On a real robot the odometry's static start does the
-  /// same; a given initial pose skips it.) 0: no wait.
+  /// same; a given initial pose skips it.) Truth perception stands as long, so that the two
+  /// modes set off together and meet people in the same places: their figures then differ by
+  /// what perception gets wrong, not by when the robot started. 0: no wait.
   double perception_warm_up = 2.0;  ///< s
   double track_timeout = 0.5;    ///< s
   double replan_period = 2.0;    ///< s
@@ -69,7 +71,8 @@ struct PipelineConfig {
       "proactive (yield, then resume), conventional (TEB driving for the task's pose) or orca (ORCA toward it)");
     v("sensor_timeout", sensor_timeout, "silence of a needed stream after which the robot stops, s");
     v("perception_warm_up", perception_warm_up,
-      "full perception: the robot stands this long from the odometry's first pose while the free-space test learns, s");
+      "the robot stands this long from its first pose (full perception: while the free-space test learns; truth "
+      "perception as long, so that both set off together), s");
     v("track_timeout", track_timeout, "a track not observed for this long is dropped, s");
     v("replan_period", replan_period, "the global path is replanned at least this often while navigating, s");
     v("nominal_speed", nominal_speed,

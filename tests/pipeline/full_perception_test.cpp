@@ -71,11 +71,9 @@ TEST(FullPerception, TracksThePersonWalkingAtTheStandingRobotWithOneIdAndKeepsTh
     for (const ImuSample& s : d.imu) EXPECT_TRUE(fp.push_imu(s));
     for (const PointFrame& f : d.lidar_frames) EXPECT_TRUE(fp.push_points(f));
     fp.update(d.time);
-    // The robot stands while the free-space test warms up (the first frame ends at 0.1 s),
-    // then goes.
-    if (d.time < PipelineConfig{}.perception_warm_up) {
-      ASSERT_NE(fp.stop_reason().find("perception warming up"), std::string::npos) << "at " << d.time;
-    } else if (d.time > PipelineConfig{}.perception_warm_up + 0.15) {
+    // With the initial pose given, the odometry tracks from the first frame (it ends at 0.1 s):
+    // nothing stops the robot (the Pipeline's warm-up is not the front end's).
+    if (d.time > 0.15) {
       ASSERT_TRUE(fp.stop_reason().empty()) << "at " << d.time << ": " << fp.stop_reason();
     }
     ASSERT_FALSE(fp.trajectory().empty());

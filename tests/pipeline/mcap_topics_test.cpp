@@ -85,7 +85,9 @@ TEST_F(McapTopicsTest, ACycleShowsItsTracksAvoidancePointFieldAndState) {
   EXPECT_GT(chosen["size"]["x"].get<double>(), spheres.front()["size"]["x"].get<double>());
 
   EXPECT_EQ(formats::ros2::decode_string(topics.at("/stepaside/state")[k].data).data, "AVOIDING");
-  EXPECT_EQ(formats::ros2::decode_string(topics.at("/stepaside/state").front().data).data, "IDLE");
+  // The first cycles stand for the warm-up, and the state says why.
+  EXPECT_EQ(formats::ros2::decode_string(topics.at("/stepaside/state").front().data).data,
+            "IDLE: stopped: perception warming up: 0.0 of 2.0 s");
 
   // The field: 0.1 m cells of float32 U while avoiding; after the encounter one empty grid.
   const auto& fields = topics.at("/stepaside/potential_field");

@@ -34,18 +34,25 @@ TEST(Pipeline, StopsWithoutAPoseOrWithAStaleSensorAndSaysWhy) {
   EXPECT_EQ(c.vx, 0.0);
   EXPECT_EQ(p.diagnostics().stop_reason, "no odometry data yet: stopped");
 
-  // Fresh odometry and LiDAR: it drives toward the goal.
-  for (int k = 1; k <= 5; ++k) {
+  // Fresh odometry and LiDAR: it stands for the warm-up from its first pose (truth perception
+  // as well as full), then drives toward the goal.
+  const double warm_up = p.config().perception_warm_up;
+  int k = 1;
+  for (; 0.1 * k < 0.1 + warm_up + 0.25; ++k) {
     const Time t = 0.1 * k;
     p.push_odometry(at_rest(t));
     p.push_points(empty_frame(t));
     c = p.step(t);
+    if (t < 0.1 + warm_up - 0.05) {
+      EXPECT_EQ(c.vx, 0.0) << "at " << t;
+      EXPECT_NE(p.diagnostics().stop_reason.find("perception warming up"), std::string::npos) << "at " << t;
+    }
   }
   EXPECT_TRUE(p.diagnostics().stop_reason.empty());
   EXPECT_GT(c.vx, 0.0);
 
   // The LiDAR goes silent: stopped within the timeout, and the reason names it.
-  for (int k = 6; k <= 10; ++k) {
+  for (const int last = k + 5; k < last; ++k) {
     p.push_odometry(at_rest(0.1 * k));
     c = p.step(0.1 * k);
   }

@@ -102,7 +102,9 @@ fs::path write_bag(const fs::path& dir, const BagOptions& o) {
 
 TEST(BagReplay, PointCloud2BagRunsThePipelineEveryControlPeriod) {
   const fs::path dir = temp_dir("pc2");
-  const auto s = replay_bag(write_bag(dir, {}), {}, dir / "out");
+  ReplayConfig config;
+  config.pipeline.perception_warm_up = 0.0;  // stopped cycles here are the safety stops
+  const auto s = replay_bag(write_bag(dir, {}), config, dir / "out");
   EXPECT_EQ(s["topics"]["lidar"], "/livox/lidar");
   EXPECT_EQ(s["topics"]["imu"], "/livox/imu");
   EXPECT_EQ(s["topics"]["odometry"], "/odom");

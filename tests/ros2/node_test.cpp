@@ -33,6 +33,7 @@ Ros2NodeConfig truth_config(std::uint32_t domain) {
   c.imu_accel_in_g = false;
   c.goal = {6.0, 0.0, 0.0};
   c.pipeline.perception = "truth";
+  c.pipeline.perception_warm_up = 0.0;  // these tests are about the streams, not the start
   return c;
 }
 
