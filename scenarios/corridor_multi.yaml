@@ -2,7 +2,7 @@
 # way, one of them a little behind the other two.
 name: corridor_multi
 description: Robot walking a corridor to a goal, three people coming the other way
-duration: 45.0          # 20 m at 0.8 m/s is 25 s; the rest is for letting three people pass in a 2.2 m corridor
+duration: 47.0          # 2 s warm-up (pipeline.perception_warm_up), then 20 m at 0.8 m/s is 25 s; the rest is for letting three people pass in a 2.2 m corridor
 seed: 1
 controller: waypoints
 world:

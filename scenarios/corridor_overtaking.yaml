@@ -2,7 +2,7 @@
 # a faster person comes up from behind and passes it.
 name: corridor_overtaking
 description: Robot walking a corridor to a goal, a faster person overtaking it from behind
-duration: 35.0          # 18 m at 0.8 m/s is 23 s; the rest is for stepping aside and letting the person pass
+duration: 37.0          # 2 s warm-up (pipeline.perception_warm_up), then 18 m at 0.8 m/s is 23 s; the rest is for stepping aside and letting the person pass
 seed: 1
 controller: waypoints
 world:

@@ -2,7 +2,7 @@
 # person comes the other way.
 name: corridor_single
 description: Robot walking a corridor to a goal, one person coming the other way
-duration: 45.0          # 20 m at 0.8 m/s is 25 s; the rest is for letting the person pass
+duration: 47.0          # 2 s warm-up (pipeline.perception_warm_up), then 20 m at 0.8 m/s is 25 s; the rest is for letting the person pass
 seed: 1
 controller: waypoints
 world:

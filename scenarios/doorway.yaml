@@ -2,7 +2,7 @@
 # room while a person comes through it the other way. There is room for only one at a time.
 name: doorway
 description: Robot passing a 1 m doorway while a person comes through it the other way
-duration: 25.0
+duration: 27.0          # 2 s warm-up (pipeline.perception_warm_up), then 9 m at 0.8 m/s is 11 s; the rest is for letting the person through
 seed: 1
 controller: waypoints
 world:

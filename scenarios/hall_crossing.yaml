@@ -2,7 +2,7 @@
 # 90 degrees, timed to reach the crossing point about when the robot does.
 name: hall_crossing
 description: Robot crossing the hall to a goal, one person crossing its way at right angles
-duration: 25.0
+duration: 27.0          # 2 s warm-up (pipeline.perception_warm_up), then 11 m at 0.8 m/s is 14 s; the rest is for letting the person cross
 seed: 1
 controller: waypoints
 world:

@@ -3,7 +3,7 @@
 # steps aside lets the person pass.
 name: non_yielding
 description: Robot walking a corridor to a goal, a person walking straight at it who does not yield
-duration: 40.0          # 18 m at 0.8 m/s is 23 s; the rest is for letting the person pass, as in the other corridor scenarios
+duration: 42.0          # 2 s warm-up (pipeline.perception_warm_up), then 18 m at 0.8 m/s is 23 s; the rest is for letting the person pass, as in the other corridor scenarios
 seed: 1
 controller: waypoints
 world:
