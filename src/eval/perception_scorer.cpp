@@ -1,7 +1,10 @@
 #include "eval/perception_scorer.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/statistics.hpp"
 #include "eval/json_number.hpp"
@@ -21,6 +24,9 @@ double rms(const std::vector<double>& squares) {
 
 void PerceptionScorer::add(Time t, const perception::PosedCloud& cloud, const std::vector<std::int32_t>& labels,
                            const std::vector<PersonInFrame>& people, const perception::PerceptionFrame& out) {
+  if (labels.size() != cloud.size() || out.detection.dynamic.size() != cloud.size())
+    throw std::invalid_argument(fmt::format("perception scorer: {} points, {} labels, {} detection flags", cloud.size(),
+                                            labels.size(), out.detection.dynamic.size()));
   if (t < c_.score_from) return;
   ++frames_;
   t_first_ = std::min(t_first_, t);

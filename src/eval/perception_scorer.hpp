@@ -50,7 +50,8 @@ class PerceptionScorer {
 
   /// Scores one frame stamped t (frames before score_from are ignored). `labels` holds each
   /// cloud point's truth label (-1 unscored, 0 static, >= 1 the person of that id); `out` is
-  /// the perception step's result for this cloud.
+  /// the perception step's result for this cloud. Throws std::invalid_argument unless labels
+  /// and out.detection.dynamic have one entry per cloud point.
   void add(Time t, const perception::PosedCloud& cloud, const std::vector<std::int32_t>& labels,
            const std::vector<PersonInFrame>& people, const perception::PerceptionFrame& out);
   /// The perception step's time for one scored frame, ms.

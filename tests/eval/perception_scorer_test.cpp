@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "eval/perception_scorer.hpp"
@@ -130,6 +131,19 @@ TEST(PerceptionScorer, VelocityRmseIsOverPeopleWalkingSteadilyAtAWalkingSpeed) {
   const PerceptionScorer running = run({-2.5, 0.0});
   EXPECT_TRUE(running.summary()["velocity_rmse_mps"].is_null());
   EXPECT_NEAR(running.details()["velocity_rmse_all_mps"].get<double>(), 2.5, 1e-9);
+}
+
+TEST(PerceptionScorer, LabelsOrDetectionFlagsThatDoNotMatchTheCloudAreRefused) {
+  PerceptionScorer scorer(PerceptionEvalConfig{});
+  Frame f;
+  f.add_points(1, {5.0, 0.0}, 10, 10);
+  Frame missing_label = f, missing_flag = f;
+  missing_label.labels.pop_back();
+  missing_flag.out.detection.dynamic.pop_back();
+  const std::vector<PersonInFrame> people{walker(1, {5.0, 0.0}, {-1.2, 0.0})};
+  EXPECT_THROW(scorer.add(1.0, missing_label.cloud, missing_label.labels, people, missing_label.out), std::invalid_argument);
+  EXPECT_THROW(scorer.add(1.0, missing_flag.cloud, missing_flag.labels, people, missing_flag.out), std::invalid_argument);
+  EXPECT_EQ(scorer.details()["frames_scored"].get<int>(), 0);  // nothing half-counted
 }
 
 TEST(PerceptionScorer, FramesBeforeScoreFromAreNotScoredAndNothingScoredIsNull) {
