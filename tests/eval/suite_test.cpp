@@ -39,9 +39,9 @@ TEST(Suite, TheShippedSuiteHasIssueSevensScenarios) {
   for (const SuiteScenario& s : suite.scenarios) {
     if (s.name == "crowd_replay") continue;
     ASSERT_TRUE(s.nominal) << s.name;
-    // short enough for a 20-seed bench: the new scenarios are <= 30 s; the paper's corridors
-    // need longer (20 m at 0.8 m/s plus the time spent letting people pass)
-    EXPECT_LE(s.nominal->duration, 45.0) << s.name;
+    // short enough for a 20-seed bench: the new scenarios are <= 42 s; the paper's corridors
+    // need longer (2 s of warm-up, 20 m at 0.8 m/s, and the time spent letting people pass)
+    EXPECT_LE(s.nominal->duration, 47.0) << s.name;
   }
   const SuiteScenario& crowd = suite.scenarios.back();
   if (fs::exists(fs::path(STEPASIDE_SHARED_DIR) / "data/pedestrians/zara01/obsmat.txt")) {
