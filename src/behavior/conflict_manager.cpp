@@ -56,8 +56,10 @@ bool ConflictManager::home_regained(const Pose2& robot) const {
          std::abs(wrap_angle(robot.yaw - task_.goal.yaw)) <= yaw_tol;
 }
 
-bool ConflictManager::back_on_course(const Pose2& robot) const {
-  return distance_to_segment(robot.t, departure_.t, task_.goal.t) <= config_.rejoin_distance;
+bool ConflictManager::back_on_course(const BehaviorInput& in) const {
+  const double d = in.lane ? distance_to_segment(in.robot.t, in.lane->first, in.lane->second)
+                           : distance_to_segment(in.robot.t, departure_.t, task_.goal.t);
+  return d <= config_.rejoin_distance;
 }
 
 BehaviorDecision ConflictManager::update(const BehaviorInput& in) {
@@ -98,9 +100,9 @@ BehaviorDecision ConflictManager::update(const BehaviorInput& in) {
         ++completed_cycles_;
         task_ = Task::stay(task_.goal);
         enter(State::kIdle, in.t, "goal reached while resuming; holding it");
-      } else if (navigating && back_on_course(in.robot)) {
+      } else if (navigating && back_on_course(in)) {
         ++completed_cycles_;
-        enter(State::kNavigating, in.t, "back on the interrupted course");
+        enter(State::kNavigating, in.t, in.lane ? "on the detour lane" : "back on the interrupted course");
       }
       break;
   }

@@ -16,6 +16,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/pose.hpp"
@@ -45,7 +46,7 @@ struct ConflictManagerConfig {
     v("goal_tolerance", goal_tolerance, "distance at which a navigation goal counts as reached, m");
     v("rejoin_distance", rejoin_distance,
       "after yielding while navigating: distance to the interrupted course (departure point to "
-      "goal) at which the robot counts as back on it, m");
+      "goal), or to the detour lane it resumed on, at which the robot counts as back on course, m");
   }
 };
 
@@ -56,6 +57,10 @@ struct BehaviorInput {
   bool risk = false;                ///< a predicted conflict (prediction::ConflictRisk, with hysteresis)
   std::optional<double> time_to_conflict;  ///< s, of the most urgent risky track, when risk
   std::optional<Pose2> avoidance_point;    ///< the selector's current choice, when risk
+  /// Navigating on a detour (a lane beside the interrupted course, pipeline/resume_courses.hpp):
+  /// the lane from its via point to its end. RESUMING then ends on reaching the lane instead of
+  /// the interrupted course.
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> lane;
 };
 
 /// Where the local planner should drive this cycle.
@@ -97,7 +102,7 @@ class ConflictManager {
  private:
   void enter(State to, Time t, std::string reason, std::optional<double> ttc = std::nullopt);
   bool home_regained(const Pose2& robot) const;
-  bool back_on_course(const Pose2& robot) const;
+  bool back_on_course(const BehaviorInput& input) const;
   BehaviorDecision decision() const;
 
   ConflictManagerConfig config_;

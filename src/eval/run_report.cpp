@@ -319,6 +319,9 @@ nlohmann::json RunReportBuilder::cycle_json(const pipeline::Pipeline& pipeline) 
                    {"timings", timings}};
   if (!cycle.stop_reason.empty()) j["stop"] = cycle.stop_reason;
   if (!cycle.planner_status.empty()) j["planner"] = cycle.planner_status;
+  if (cycle.detour && finite(cycle.detour->via))
+    j["detour"] = {round_to(cycle.detour->via.x(), 0.01), round_to(cycle.detour->via.y(), 0.01),
+                   round_to(cycle.detour->offset, 0.01)};
   if (cycle.avoidance) {
     j["avoidance"] = avoidance_json(*cycle.avoidance, cycle.field_goal);
     const int field = field_snapshot(cycle.t, pipeline.local_costmap(), pipeline.potential_field());

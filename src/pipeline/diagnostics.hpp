@@ -10,6 +10,7 @@
 #include "behavior/conflict_manager.hpp"
 #include "core/command.hpp"
 #include "core/pose.hpp"
+#include "pipeline/resume_courses.hpp"
 #include "planning/avoidance_point_selector.hpp"
 #include "planning/potential_field_goal.hpp"
 #include "prediction/conflict_risk.hpp"
@@ -47,6 +48,8 @@ struct CycleDiagnostics {
   planning::AvoidanceGoal field_goal;
 
   std::vector<Eigen::Vector2d> global_path;
+  /// The detour the course goes through (resume_courses.hpp), when one is in force.
+  std::optional<Detour> detour;
   std::vector<Pose2> band;         ///< the chosen band's poses
   std::vector<double> band_times;  ///< s after t, per pose
   std::string planner_status;

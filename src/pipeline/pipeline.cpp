@@ -66,6 +66,7 @@ void validate(const PipelineConfig& c) {
   require_positive(c.nominal_speed, "nominal_speed");
   require_positive(c.came_from_length, "came_from_length");
   require_positive(c.local_goal_distance, "local_goal_distance");
+  validate(c.resume);
 }
 
 Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
@@ -95,6 +96,7 @@ void Pipeline::set_task(const Task& task, Time t) {
   global_goal_.reset();
   previous_avoidance_point_.reset();
   previous_field_goal_.reset();
+  detour_.reset();
 }
 
 void Pipeline::set_initial_pose(const Pose3& T_map_base, Time t) { perception_->set_initial_pose(T_map_base, t); }
@@ -132,50 +134,70 @@ void Pipeline::update_tracks(Time t) {
   }
 }
 
+std::vector<Eigen::Vector2d> Pipeline::course_route(const Eigen::Vector2d& robot,
+                                                   const std::optional<Detour>& detour) const {
+  const Eigen::Vector2d& goal = behavior_.task().goal.t;
+  if (detour) return detour->route(robot, goal, config_.resume);
+  std::vector<Eigen::Vector2d> route{robot};
+  if (global_path_.size() >= 2) {
+    for (std::size_t i = nearest_segment(global_path_, robot) + 1; i < global_path_.size(); ++i)
+      route.push_back(global_path_[i]);
+  } else {
+    route.push_back(goal);
+  }
+  return route;
+}
+
+std::vector<StampedPose> Pipeline::lay_out(Time t, const Pose2& robot, std::span<const Eigen::Vector2d> route) const {
+  return lay_along(route, t, robot.yaw, config_.nominal_speed, config_.prediction.horizon_step,
+                   config_.prediction.horizon);
+}
+
 std::vector<StampedPose> Pipeline::robot_future(Time t, const Pose2& robot) const {
   // ConflictRisk's "pose when idle, planned path with its timing when navigating". While the
   // robot yields (AVOIDING, RESUMING) the question is whether it could resume now, so the future
-  // is the resumed task's, not the pose it is holding: the path to the goal (the interrupted
-  // course), or the walk back to the remembered pose. Judged against the held pose instead, a
-  // robot that stops for a person still 4 m away sees no conflict within the horizon, resumes,
-  // and meets the same person again (two cycles for one encounter).
-  const Pose3 here = Pose3::from_pose2(robot);
+  // is the resumed task's, not the pose it is holding: the course to the goal (the interrupted
+  // one, or the detour in force), or the walk back to the remembered pose. Judged against the
+  // held pose instead, a robot that stops for a person still 4 m away sees no conflict within
+  // the horizon, resumes, and meets the same person again (two cycles for one encounter).
   const behavior::State state = behavior_.state();
   const bool yielding = state == behavior::State::kAvoiding || state == behavior::State::kResuming;
   const bool navigating = behavior_.task().kind == Task::Kind::kGoTo;
-  std::vector<Eigen::Vector2d> route;
-  if (navigating && (state == behavior::State::kNavigating || yielding)) {
-    if (global_path_.size() >= 2) {
-      route.push_back(robot.t);
-      for (std::size_t i = nearest_segment(global_path_, robot.t) + 1; i < global_path_.size(); ++i)
-        route.push_back(global_path_[i]);
-    } else {
-      route = {robot.t, behavior_.task().goal.t};
-    }
-  } else if (!navigating && yielding) {
-    route = {robot.t, behavior_.task().goal.t};
+  std::vector<Eigen::Vector2d> route{robot.t};
+  if (navigating && (state == behavior::State::kNavigating || yielding))
+    route = course_route(robot.t, detour_);
+  else if (!navigating && yielding)
+    route.push_back(behavior_.task().goal.t);
+  return lay_out(t, robot, route);
+}
+
+void Pipeline::choose_course(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+                             bool in_force_clear) {
+  // The course in force is clear: the risk flag is counting down on it.
+  if (in_force_clear) return;
+  const double clear = config_.risk.safety_radius + config_.risk.clear_margin;
+  if (detour_ && course_clearance(t, robot, ids, std::nullopt) > clear) {
+    detour_.reset();
+    return;
   }
-  std::vector<StampedPose> future{{t, here}};
-  if (route.size() < 2) return future;
-  const double step = config_.prediction.horizon_step;
-  const double horizon = config_.prediction.horizon;
-  std::size_t next = 1;
-  Eigen::Vector2d p = robot.t;
-  for (double tau = step; tau <= horizon + 1e-9 && next < route.size(); tau += step) {
-    double remaining = config_.nominal_speed * step;
-    while (remaining > 0.0 && next < route.size()) {
-      const Eigen::Vector2d to_next = route[next] - p;
-      if (to_next.norm() > remaining) {
-        p += remaining * to_next.normalized();
-        remaining = 0.0;
-      } else {
-        p = route[next++];
-        remaining -= to_next.norm();
-      }
-    }
-    future.push_back({t + tau, Pose3::from_pose2(Pose2(p, robot.yaw))});
+  const std::vector<Eigen::Vector2d> interrupted = course_route(robot.t, std::nullopt);
+  const Eigen::Vector2d& goal = behavior_.task().goal.t;
+  const DistanceField& field = local_costmap_.static_field();
+  std::optional<Detour> best;
+  double best_score = clear;
+  for (const Detour& d : detours(robot.t, point_along(interrupted, config_.resume.detour_ahead), goal, &field,
+                                 config_.resume)) {
+    // Beyond the local map, the known map says whether the lane is open to the goal.
+    if (global_planner_ && global_planner_->first_blocked_segment(d.route(robot.t, goal, config_.resume))) continue;
+    const double score = std::min(course_clearance(t, robot, ids, d), clear + config_.resume.ample_clearance);
+    if (score > best_score + 1e-9) best = d, best_score = score;
   }
-  return future;
+  if (best) detour_ = best;
+}
+
+double Pipeline::course_clearance(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+                                  const std::optional<Detour>& detour) const {
+  return risk_.clearance(t, predictor_, ids, lay_out(t, robot, course_route(robot.t, detour)));
 }
 
 void Pipeline::record_came_from(const Pose2& robot) {
@@ -243,19 +265,20 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   // Nothing static within the local map: free space (the distance field would be +inf).
   if (std::isfinite(local_costmap_.static_field().distance(robot.t))) request.field = &local_costmap_.static_field();
   if (follow_path && global_path_.size() >= 2) {
-    // TEB plans to a local goal on the global path (teb_local_planner's
-    // max_global_plan_lookahead_dist), facing along it, with via-points up to it.
+    // TEB plans to a local goal on the course (the global path, through the detour's via point
+    // when one is in force: teb_local_planner's max_global_plan_lookahead_dist), facing along
+    // it, with via-points up to it.
+    const std::vector<Eigen::Vector2d> route = course_route(robot.t, detour_);
     std::vector<Eigen::Vector2d> local{robot.t};
-    const std::size_t seg = nearest_segment(global_path_, robot.t);
     double length = 0.0;
-    for (std::size_t i = seg + 1; i < global_path_.size(); ++i) {
-      const Eigen::Vector2d step = global_path_[i] - local.back();
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      const Eigen::Vector2d step = route[i] - local.back();
       if (length + step.norm() >= config_.local_goal_distance) {
         local.push_back(local.back() + (config_.local_goal_distance - length) * step.normalized());
         break;
       }
       length += step.norm();
-      local.push_back(global_path_[i]);
+      local.push_back(route[i]);
     }
     const bool at_final = (local.back() - decision.target->t).norm() < 1e-6;
     if (!at_final && local.size() >= 2) {
@@ -328,6 +351,7 @@ Command Pipeline::step(Time t) {
   }
   const Pose2 robot = diagnostics_.robot;
   record_came_from(robot);
+  if (behavior_.task().kind != Task::Kind::kGoTo) detour_.reset();
 
   // Prediction and the conflict test.
   stage = Clock::now();
@@ -368,6 +392,15 @@ Command Pipeline::step(Time t) {
     previous_avoidance_point_.reset();
     previous_field_goal_.reset();
   }
+  // Yielding during navigation with the course in force at risk: look for a clear one to resume
+  // on (resume_courses.hpp).
+  if (proactive_ && assessment.risk && behavior_.state() == behavior::State::kAvoiding &&
+      behavior_.task().kind == Task::Kind::kGoTo)
+    choose_course(t, robot, ids,
+                  std::all_of(assessment.tracks.begin(), assessment.tracks.end(),
+                              [](const prediction::TrackConflict& c) { return c.clear; }));
+  diagnostics_.detour = detour_;
+  if (detour_) input.lane = std::pair(detour_->via, detour_->lane_end);
   diagnostics_.timings.avoidance = ms_since(stage);
 
   const behavior::BehaviorDecision decision = behavior_.update(input);

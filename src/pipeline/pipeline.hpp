@@ -73,6 +73,18 @@ class Pipeline {
   void feed(const char* stream, Time t);
   void update_tracks(Time t);
   std::vector<StampedPose> robot_future(Time t, const Pose2& robot) const;
+  /// The way from `robot` to the goal: the detour's lane if given, else along the global path
+  /// (from its segment nearest the robot), or straight to the goal without one.
+  std::vector<Eigen::Vector2d> course_route(const Eigen::Vector2d& robot, const std::optional<Detour>& detour) const;
+  /// A route laid out at nominal_speed over the prediction horizon.
+  std::vector<StampedPose> lay_out(Time t, const Pose2& robot, std::span<const Eigen::Vector2d> route) const;
+  /// While yielding on a navigation task with the course in force not clear: the interrupted
+  /// course if it is clear, else the clear detour with the most clearance (resume_courses.hpp);
+  /// else no change.
+  void choose_course(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids, bool in_force_clear);
+  /// ConflictRisk::clearance of the course (the detour, or the interrupted course if none).
+  double course_clearance(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
+                    const std::optional<Detour>& detour) const;
   void select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                               behavior::BehaviorInput& input);
   void update_global_path(Time t, const Pose2& robot, const Pose2& goal);
@@ -107,6 +119,7 @@ class Pipeline {
   std::optional<planning::AvoidanceGoal> previous_field_goal_;  ///< x_g of the last cycle, same encounter
 
   std::vector<Eigen::Vector2d> global_path_;
+  std::optional<Detour> detour_;  ///< the lane the course follows (resume_courses.hpp)
   std::vector<Eigen::Vector2d> local_path_;  ///< the global path from the robot to the local goal
   std::optional<Eigen::Vector2d> global_goal_;
   Time global_path_time_ = 0.0;

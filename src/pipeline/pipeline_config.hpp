@@ -15,6 +15,7 @@
 #include "planning/teb_config.hpp"
 #include "prediction/conflict_risk.hpp"
 #include "prediction/predictor.hpp"
+#include "pipeline/resume_courses.hpp"
 
 namespace stepaside::pipeline {
 
@@ -61,6 +62,7 @@ struct PipelineConfig {
   planning::TebConfig teb;
   planning::OrcaConfig orca;
   behavior::ConflictManagerConfig behavior;
+  ResumeCourseConfig resume;
 
   template <class V>
   void visit(V& v) {
@@ -93,6 +95,7 @@ struct PipelineConfig {
     v("teb", teb, "Timed Elastic Band local planner (its limits also bound the orca strategy)");
     v("orca", orca, "ORCA, the orca strategy's local planner");
     v("behavior", behavior, "the conflict state machine");
+    v("resume", resume, "the detours tested for resuming a navigation task (resume_courses.hpp)");
   }
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace stepaside::prediction {
@@ -73,6 +74,72 @@ bool ConflictRisk::step(Hysteresis& h, Time t, bool conflict, bool clear) const 
   return h.risk;
 }
 
+std::optional<TrackConflict> ConflictRisk::assess(Time t_now, const Predictor& predictor, TrackId id,
+                                                 std::span<const StampedPose> robot_future) const {
+  const ConstantVelocityEkf* filter = predictor.find(id);
+  if (filter == nullptr) return std::nullopt;
+  // A measurement stamped after t_now (clocks a frame apart) is predicted from, not behind.
+  const Time t0 = std::max(t_now, filter->time());
+  TrackConflict c;
+  c.id = id;
+  const Eigen::Matrix2d Pvv = filter->covariance().bottomRightCorner<2, 2>();
+  // Largest eigenvalue of the symmetric 2x2 velocity covariance, in closed form.
+  const double mid = 0.5 * (Pvv(0, 0) + Pvv(1, 1));
+  const double half_gap = std::hypot(0.5 * (Pvv(0, 0) - Pvv(1, 1)), Pvv(0, 1));
+  c.horizon_trusted = std::sqrt(mid + half_gap) <= config_.max_velocity_sigma;
+  std::vector<PositionPrediction> samples{*predictor.predict(id, t0)};
+  if (c.horizon_trusted) {
+    const std::vector<PositionPrediction> horizon = predictor.predict_horizon(id, t0);
+    samples.insert(samples.end(), horizon.begin(), horizon.end());
+  }
+
+  const double k = config_.uncertainty_sigmas;
+  c.min_distance = std::numeric_limits<double>::infinity();
+  c.min_distance_with_uncertainty = std::numeric_limits<double>::infinity();
+  const auto consider = [&](Time t, const Eigen::Vector2d& e, const Eigen::Matrix2d& covariance) {
+    c.min_distance = std::min(c.min_distance, e.norm());
+    const double du = uncertain_distance(e, covariance, k);
+    if (du < c.min_distance_with_uncertainty) {
+      c.min_distance_with_uncertainty = du;
+      c.time_of_closest_approach = t;
+    }
+  };
+  Eigen::Vector2d e_prev = samples[0].mean - robot_position_at(robot_future, samples[0].t);
+  c.current_distance = e_prev.norm();
+  consider(samples[0].t, e_prev, samples[0].covariance);
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const PositionPrediction& a = samples[i - 1];
+    const PositionPrediction& b = samples[i];
+    const Eigen::Vector2d e = b.mean - robot_position_at(robot_future, b.t);
+    // Both move linearly over the interval: the relative vector is e_prev + s (e - e_prev).
+    const Eigen::Vector2d de = e - e_prev;
+    const double dd = de.squaredNorm();
+    if (dd > 1e-12) {
+      const double s = -e_prev.dot(de) / dd;
+      if (s > 0.0 && s < 1.0)
+        consider(a.t + s * (b.t - a.t), e_prev + s * de, (1.0 - s) * a.covariance + s * b.covariance);
+    }
+    consider(b.t, e, b.covariance);
+    e_prev = e;
+  }
+  c.in_safety_zone = c.current_distance < config_.safety_radius;
+  c.predicted_conflict = c.min_distance_with_uncertainty < config_.safety_radius;
+  // The minimum includes the present, so a clear prediction also means the person has left the
+  // safety zone (by clear_margin and the ellipse): a person standing close keeps the flag up.
+  c.clear = c.min_distance_with_uncertainty > config_.safety_radius + config_.clear_margin;
+  return c;
+}
+
+double ConflictRisk::clearance(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
+                               std::span<const StampedPose> robot_future) const {
+  if (!std::isfinite(t_now) || robot_future.empty()) return 0.0;
+  double least = std::numeric_limits<double>::infinity();
+  for (const TrackId id : tracks)
+    if (const std::optional<TrackConflict> c = assess(t_now, predictor, id, robot_future))
+      least = std::min(least, c->min_distance_with_uncertainty);
+  return least;
+}
+
 ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                                         std::span<const StampedPose> robot_future) {
   ConflictAssessment out;
@@ -94,69 +161,18 @@ ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, 
   has_last_t_ = true;
 
   std::unordered_map<TrackId, Hysteresis> next_state;
-  std::vector<PositionPrediction> samples;
-  const double k = config_.uncertainty_sigmas;
   for (const TrackId id : tracks) {
-    const ConstantVelocityEkf* filter = predictor.find(id);
-    if (filter == nullptr) {
+    std::optional<TrackConflict> c = assess(t_now, predictor, id, robot_future);
+    if (!c) {
       ++out.unknown_tracks;
       continue;
     }
-    // A measurement stamped after t_now (clocks a frame apart) is predicted from, not behind.
-    const Time t0 = std::max(t_now, filter->time());
-    TrackConflict c;
-    c.id = id;
-    const Eigen::Matrix2d Pvv = filter->covariance().bottomRightCorner<2, 2>();
-    // Largest eigenvalue of the symmetric 2x2 velocity covariance, in closed form.
-    const double mid = 0.5 * (Pvv(0, 0) + Pvv(1, 1));
-    const double half_gap = std::hypot(0.5 * (Pvv(0, 0) - Pvv(1, 1)), Pvv(0, 1));
-    c.horizon_trusted = std::sqrt(mid + half_gap) <= config_.max_velocity_sigma;
-    samples.clear();
-    samples.push_back(*predictor.predict(id, t0));
-    if (c.horizon_trusted) {
-      const std::vector<PositionPrediction> horizon = predictor.predict_horizon(id, t0);
-      samples.insert(samples.end(), horizon.begin(), horizon.end());
-    }
-
-    c.min_distance = std::numeric_limits<double>::infinity();
-    c.min_distance_with_uncertainty = std::numeric_limits<double>::infinity();
-    const auto consider = [&](Time t, const Eigen::Vector2d& e, const Eigen::Matrix2d& covariance) {
-      c.min_distance = std::min(c.min_distance, e.norm());
-      const double du = uncertain_distance(e, covariance, k);
-      if (du < c.min_distance_with_uncertainty) {
-        c.min_distance_with_uncertainty = du;
-        c.time_of_closest_approach = t;
-      }
-    };
-    Eigen::Vector2d e_prev = samples[0].mean - robot_position_at(robot_future, samples[0].t);
-    c.current_distance = e_prev.norm();
-    consider(samples[0].t, e_prev, samples[0].covariance);
-    for (std::size_t i = 1; i < samples.size(); ++i) {
-      const PositionPrediction& a = samples[i - 1];
-      const PositionPrediction& b = samples[i];
-      const Eigen::Vector2d e = b.mean - robot_position_at(robot_future, b.t);
-      // Both move linearly over the interval: the relative vector is e_prev + s (e - e_prev).
-      const Eigen::Vector2d de = e - e_prev;
-      const double dd = de.squaredNorm();
-      if (dd > 1e-12) {
-        const double s = -e_prev.dot(de) / dd;
-        if (s > 0.0 && s < 1.0)
-          consider(a.t + s * (b.t - a.t), e_prev + s * de, (1.0 - s) * a.covariance + s * b.covariance);
-      }
-      consider(b.t, e, b.covariance);
-      e_prev = e;
-    }
-    c.in_safety_zone = c.current_distance < config_.safety_radius;
-    c.predicted_conflict = c.min_distance_with_uncertainty < config_.safety_radius;
-    // The minimum includes the present, so a clear prediction also means the person has left the
-    // safety zone (by clear_margin and the ellipse): a person standing close keeps the flag up.
-    const bool clear = c.min_distance_with_uncertainty > config_.safety_radius + config_.clear_margin;
     const auto it = state_.find(id);
     Hysteresis h = it == state_.end() ? Hysteresis{} : it->second;
-    c.risk = step(h, t_now, c.predicted_conflict, clear);
+    c->risk = step(h, t_now, c->predicted_conflict, c->clear);
     next_state[id] = h;
-    out.risk = out.risk || c.risk;
-    out.tracks.push_back(c);
+    out.risk = out.risk || c->risk;
+    out.tracks.push_back(*c);
   }
   // A track at risk that is no longer listed (perception lost it for a few frames, or it left
   // the view) says nothing about the person having gone: its flag clears as if its prediction

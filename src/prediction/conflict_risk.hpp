@@ -25,6 +25,7 @@
 // out of time order. Track ids the predictor does not know are skipped and counted.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -75,6 +76,7 @@ struct TrackConflict {
   bool horizon_trusted = false;                ///< velocity known well enough (max_velocity_sigma)
   bool in_safety_zone = false;                 ///< current_distance < safety_radius
   bool predicted_conflict = false;             ///< min_distance_with_uncertainty < safety_radius now
+  bool clear = false;  ///< min_distance_with_uncertainty > safety_radius + clear_margin: counts toward clearing
   bool risk = false;                           ///< the hysteresis-filtered flag
 };
 
@@ -108,6 +110,14 @@ class ConflictRisk {
   ConflictAssessment update(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                             std::span<const StampedPose> robot_future);
 
+  /// The least uncertain distance (min_distance_with_uncertainty) of the listed tracks'
+  /// predictions to `robot_future`, without touching any flag: the test of a course the robot
+  /// is not on, such as a way to resume other than the interrupted one. The course is clear
+  /// (what counts toward clearing a flag) when this exceeds safety_radius + clear_margin.
+  /// Unknown ids are skipped (+inf with none left); a non-finite time or an empty future gives 0.
+  double clearance(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
+                   std::span<const StampedPose> robot_future) const;
+
   /// Whether any track's flag was up after the last accepted update.
   bool risk() const;
   const ConflictRiskConfig& config() const { return config_; }
@@ -119,6 +129,9 @@ class ConflictRisk {
     bool counting = false;
   };
 
+  /// One track against the robot's future (no flag); empty for an id the predictor does not know.
+  std::optional<TrackConflict> assess(Time t_now, const Predictor& predictor, TrackId id,
+                                      std::span<const StampedPose> robot_future) const;
   /// Advances one track's flag with this evaluation's conflict and clear conditions.
   bool step(Hysteresis& h, Time t, bool conflict, bool clear) const;
 

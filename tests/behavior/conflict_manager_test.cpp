@@ -78,6 +78,24 @@ TEST(ConflictManager, NavigatingRobotYieldsThenGoesOnToTheGoal) {
   EXPECT_EQ(m.transitions().back().reason, "goal reached; holding it");
 }
 
+TEST(ConflictManager, ResumingOnADetourLaneEndsOnTheLane) {
+  ConflictManager m;
+  m.set_task(Task::go_to(Pose2(20.0, 0.0, 0.0)), 0.0);
+  m.update(at(0.1, Pose2(0, 0, 0)));
+  m.update(at(5.0, Pose2(5, 0, 0), true, Pose2(5, 0.8, 0)));
+  ASSERT_EQ(m.update(at(7.0, Pose2(5, 0.8, 0))).state, State::kResuming);
+  // The pipeline resumes on a lane 2 m to the left: crossing the interrupted course on the way
+  // there is not the end of the cycle, reaching the lane is.
+  BehaviorInput crossing = at(7.5, Pose2(5.5, 0.1, 0));
+  crossing.lane = std::pair(Eigen::Vector2d(7, 2), Eigen::Vector2d(16, 2));
+  EXPECT_EQ(m.update(crossing).state, State::kResuming);
+  BehaviorInput on_lane = at(9.0, Pose2(7.5, 1.8, 0));
+  on_lane.lane = crossing.lane;
+  EXPECT_EQ(m.update(on_lane).state, State::kNavigating);
+  EXPECT_EQ(m.transitions().back().reason, "on the detour lane");
+  EXPECT_EQ(m.completed_cycles(), 1);
+}
+
 TEST(ConflictManager, ARiskThatFlickersOffDoesNotEndTheAvoidance) {
   ConflictManager m;  // min_avoid_time 1 s
   m.set_task(Task::stay(Pose2()), 0.0);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -138,6 +139,65 @@ TEST(Pipeline, ConventionalBrakesWhenNoBandIsFeasibleItDoesNotEscape) {
       EXPECT_GT(escaping, 0);
     }
   }
+}
+
+// A robot walking to a goal 24 m ahead catches up with a person walking the same way at half
+// its speed. Resuming along the interrupted course, it could only follow them (every time the
+// gap opens it resumes and meets them again); a detour beside them is clear, so it overtakes.
+// The robot's pose is integrated from its own commands; the person's path is scripted.
+struct Overtaking {
+  double time_to_goal = -1.0;  ///< s, -1: not reached in 60 s
+  double min_distance = 1e9;   ///< m, robot to person centres
+  int cycles = 0;              ///< avoidance episodes (entries into AVOIDING)
+  bool detoured = false;
+};
+
+Overtaking overtake_slow_walker(const PipelineConfig& config) {
+  Pipeline p(config);
+  p.set_task(Task::go_to(Pose2(24.0, 0.0, 0.0)), 0.0);
+  Pose2 robot;
+  Command velocity;  // the last command, executed exactly
+  Overtaking out;
+  for (int k = 1; k <= 600; ++k) {
+    const Time t = 0.1 * k;
+    const Eigen::Vector2d person(4.0 + 0.4 * t, 0.0);
+    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
+    p.push_points(empty_frame(t));
+    const ObservedPerson seen{1, person};
+    p.push_people(t, std::span(&seen, 1));
+    const Command c = p.step(t);
+    out.min_distance = std::min(out.min_distance, (robot.t - person).norm());
+    out.detoured = out.detoured || p.diagnostics().detour.has_value();
+    if ((robot.t - Eigen::Vector2d(24.0, 0.0)).norm() < 0.25) {
+      out.time_to_goal = t;
+      break;
+    }
+    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
+    robot.yaw += 0.1 * c.wz;
+    velocity = c;
+  }
+  for (const behavior::Transition& tr : p.behavior().transitions())
+    out.cycles += tr.to == behavior::State::kAvoiding;
+  return out;
+}
+
+TEST(Pipeline, ProactiveOvertakesASlowWalkerOnADetourInsteadOfFollowingThem) {
+  const Overtaking with = overtake_slow_walker({});
+  EXPECT_TRUE(with.detoured);
+  // Behind the person all the way, the robot would arrive after them (at 50 s); on its own it
+  // needs 32 s (2 s of warm-up, 24 m at 0.8 m/s).
+  EXPECT_GT(with.time_to_goal, 0.0);
+  EXPECT_LT(with.time_to_goal, 40.0);
+  EXPECT_GT(with.min_distance, 1.0);
+  EXPECT_LE(with.cycles, 2);
+
+  PipelineConfig paper;  // resume along the interrupted course only
+  paper.resume.detour_offsets.clear();
+  const Overtaking without = overtake_slow_walker(paper);
+  EXPECT_FALSE(without.detoured);
+  EXPECT_TRUE(without.time_to_goal < 0.0 || without.time_to_goal > with.time_to_goal + 5.0)
+      << without.time_to_goal << " s against " << with.time_to_goal << " s";
+  EXPECT_GT(without.cycles, with.cycles);
 }
 
 TEST(Pipeline, RejectsAnUnknownStrategy) {

@@ -148,6 +148,36 @@ TEST(ConflictRisk, UsesTheRobotsPlannedPathWithItsTiming) {
   EXPECT_LE(moving.tracks[0].time_of_closest_approach, 2.8 + 1e-9);
 }
 
+// clearance() judges a course the robot is not on: the flag of the course in force is untouched.
+TEST(ConflictRisk, ClearanceTestsAnotherCourseWithoutTouchingTheFlag) {
+  Predictor predictor;
+  walk(predictor, {6.0, 0.0}, {-1.2, 0.0}, 0.0, 1.0);  // head-on at the idle robot
+  const std::vector<TrackId> ids = {kId};
+  ConflictRisk risk;
+  risk.update(1.0, predictor, ids, idle_robot_at(0.0, 0.0));
+  const ConflictAssessment at_risk = risk.update(1.1, predictor, ids, idle_robot_at(0.0, 0.0));
+  ASSERT_TRUE(at_risk.risk);
+  // The course in force gives what update() found; 4 m to the side the robot is clear of the
+  // walker (beyond safety_radius + clear_margin).
+  EXPECT_DOUBLE_EQ(risk.clearance(1.1, predictor, ids, idle_robot_at(0.0, 0.0)),
+                   at_risk.tracks[0].min_distance_with_uncertainty);
+  const double clear = risk.config().safety_radius + risk.config().clear_margin;
+  EXPECT_GT(risk.clearance(1.1, predictor, ids, idle_robot_at(0.0, 4.0)), clear);
+  // Walking towards them along y = 4 is clear too; walking back to y = 0 is not.
+  const std::vector<StampedPose> aside = {StampedPose{1.1, Pose3::from_pose2(Pose2(0.0, 4.0, 0.0))},
+                                          StampedPose{4.1, Pose3::from_pose2(Pose2(2.4, 4.0, 0.0))}};
+  const std::vector<StampedPose> back = {StampedPose{1.1, Pose3::from_pose2(Pose2(0.0, 4.0, 0.0))},
+                                         StampedPose{4.1, Pose3::from_pose2(Pose2(0.0, 0.0, 0.0))}};
+  EXPECT_GT(risk.clearance(1.1, predictor, ids, aside), clear);
+  EXPECT_LT(risk.clearance(1.1, predictor, ids, back), risk.config().safety_radius);
+  EXPECT_TRUE(risk.risk()) << "clearance() left the flag alone";
+  // An unknown id is skipped; no future or a time that is not finite is never clear.
+  const std::vector<TrackId> unknown = {kId + 1};
+  EXPECT_EQ(risk.clearance(1.1, predictor, unknown, idle_robot_at(0.0, 0.0)), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(risk.clearance(1.1, predictor, ids, {}), 0.0);
+  EXPECT_EQ(risk.clearance(kNaN, predictor, ids, idle_robot_at(0.0, 4.0)), 0.0);
+}
+
 TEST(ConflictRisk, RobotPositionIsInterpolatedAndHeld) {
   const std::vector<StampedPose> path = {StampedPose{1.0, Pose3::from_pose2(Pose2(0.0, 0.0, 0.0))},
                                          StampedPose{2.0, Pose3::from_pose2(Pose2(2.0, 1.0, 0.0))}};
