@@ -1,20 +1,24 @@
 #pragma once
 // Ways back to a navigation task after yielding. The paper resumes along the interrupted course
 // once the risk on it has cleared (section IV-C). In a crowd someone is always about to cross
-// that one line, so the robot waited at its avoidance point until the time limit (crowd_replay:
-// 0 of 20 seeds reached the goal, although a search over the recorded people's paths found a way
-// 1.5 m clear of everyone in all 20); behind a slower walker it could only follow.
+// that one line, so the robot waited at its avoidance point until the time limit (crowd_replay,
+// truth perception: 0 of 20 seeds reached the goal, although a search over the recorded people's
+// paths found a way 1.5 m clear of everyone in all 20; 6 of 20 with detours); behind a slower
+// walker it could only follow.
 //
 // While it yields, the pipeline therefore also tests detours: lanes parallel to the course,
 // entered through a via point `detour_ahead` along it and `offset` to the robot's side, merging
-// back to the goal at its end. Each is laid out in time and
-// tested against every person's prediction exactly as the interrupted course is
-// (prediction::ConflictRisk::clearance). The risk flag still clears only after clear_time of clear
-// predictions on whichever course is in force, so a detour does not make the robot resume
-// sooner, only along a way that is clear. The robot keeps to the lane until it yields again and
-// finds the interrupted course clear. It does not merge back as soon as that course looks clear:
-// the 3 s horizon sees only the start of an overtaking, so behind a slower walker the way back
-// looked clear until the robot had nearly caught up, and it yielded again.
+// back to the goal at their end. Each is laid out in time and tested against every person's
+// prediction exactly as the interrupted course is (prediction::ConflictRisk::clearance). The
+// risk flag still clears only after clear_time of clear predictions on whichever course is in
+// force, so a detour does not make the robot resume sooner, only along a way that is clear.
+// The robot keeps to the lane until it yields again and finds the interrupted course clear. It
+// does not merge back as soon as that course looks clear: the 3 s horizon sees only the start
+// of an overtaking, so behind a slower walker the way back looked clear until the robot had
+// nearly caught up, and it yielded again. Nor does it change lanes while walking, before the
+// risk flag rises: tried, the crowd's success fell from 6 to 1 of 20 as the robot wandered from
+// lane to lane.
+
 #include <optional>
 #include <span>
 #include <vector>
