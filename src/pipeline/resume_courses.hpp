@@ -78,7 +78,7 @@ void validate(const ResumeCourseConfig& config);
 struct Detour {
   Eigen::Vector2d via = Eigen::Vector2d::Zero();       ///< where the robot enters the lane
   Eigen::Vector2d forward = Eigen::Vector2d::UnitX();  ///< unit, the course's direction
-  double offset = 0.0;                                 ///< m, + left of the robot when it was chosen
+  double offset = 0.0;  ///< m, + left of the course, measured from where the robot was when it was chosen
   Eigen::Vector2d lane_end = Eigen::Vector2d::Zero();  ///< where the lane turns back to the goal
 
   /// The way from `robot` to `goal` along the lane: the via point until the robot has come

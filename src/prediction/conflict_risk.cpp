@@ -133,6 +133,10 @@ std::optional<TrackConflict> ConflictRisk::assess(Time t_now, const Predictor& p
 double ConflictRisk::clearance(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                                std::span<const StampedPose> robot_future) const {
   if (!std::isfinite(t_now) || robot_future.empty()) return 0.0;
+  for (std::size_t i = 0; i < robot_future.size(); ++i)
+    if (!std::isfinite(robot_future[i].t) || !robot_future[i].pose.t.allFinite() ||
+        (i > 0 && robot_future[i].t < robot_future[i - 1].t))
+      return 0.0;
   double least = std::numeric_limits<double>::infinity();
   for (const TrackId id : tracks)
     if (const std::optional<TrackConflict> c = assess(t_now, predictor, id, robot_future))

@@ -114,7 +114,8 @@ class ConflictRisk {
   /// predictions to `robot_future`, without touching any flag: the test of a course the robot
   /// is not on, such as a way to resume other than the interrupted one. The course is clear
   /// (what counts toward clearing a flag) when this exceeds safety_radius + clear_margin.
-  /// Unknown ids are skipped (+inf with none left); a non-finite time or an empty future gives 0.
+  /// Unknown ids are skipped (+inf with none left). What update() rejects (a time or pose that
+  /// is not finite, an empty future, poses out of time order) gives 0: never clear.
   double clearance(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                    std::span<const StampedPose> robot_future) const;
 

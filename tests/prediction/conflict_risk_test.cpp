@@ -176,6 +176,9 @@ TEST(ConflictRisk, ClearanceTestsAnotherCourseWithoutTouchingTheFlag) {
   EXPECT_EQ(risk.clearance(1.1, predictor, unknown, idle_robot_at(0.0, 0.0)), std::numeric_limits<double>::infinity());
   EXPECT_EQ(risk.clearance(1.1, predictor, ids, {}), 0.0);
   EXPECT_EQ(risk.clearance(kNaN, predictor, ids, idle_robot_at(0.0, 4.0)), 0.0);
+  EXPECT_EQ(risk.clearance(1.1, predictor, ids, idle_robot_at(kNaN, 4.0)), 0.0);
+  const std::vector<StampedPose> backwards = {aside[1], aside[0]};
+  EXPECT_EQ(risk.clearance(1.1, predictor, ids, backwards), 0.0);
 }
 
 TEST(ConflictRisk, RobotPositionIsInterpolatedAndHeld) {
