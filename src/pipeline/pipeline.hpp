@@ -84,7 +84,7 @@ class Pipeline {
   void choose_course(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids, bool in_force_clear);
   /// ConflictRisk::clearance of the course (the detour, or the interrupted course if none).
   double course_clearance(Time t, const Pose2& robot, std::span<const prediction::TrackId> ids,
-                    const std::optional<Detour>& detour) const;
+                          const std::optional<Detour>& detour) const;
   void select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                               behavior::BehaviorInput& input);
   void update_global_path(Time t, const Pose2& robot, const Pose2& goal);
