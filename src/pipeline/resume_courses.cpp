@@ -15,14 +15,13 @@ void validate(const ResumeCourseConfig& c) {
   positive(c.detour_ahead, "detour_ahead");
   positive(c.detour_check_length, "detour_check_length");
   positive(c.via_passed_distance, "via_passed_distance");
-  if (!std::isfinite(c.merge_taper) || c.merge_taper < 0.0)
-    throw std::invalid_argument(fmt::format("resume: merge_taper must be finite and >= 0 (got {})", c.merge_taper));
-  if (!std::isfinite(c.ample_clearance) || c.ample_clearance < 0.0)
-    throw std::invalid_argument(
-        fmt::format("resume: ample_clearance must be finite and >= 0 (got {})", c.ample_clearance));
-  if (!std::isfinite(c.static_clearance) || c.static_clearance < 0.0)
-    throw std::invalid_argument(
-        fmt::format("resume: static_clearance must be finite and >= 0 (got {})", c.static_clearance));
+  const auto non_negative = [](double value, const char* name) {
+    if (!std::isfinite(value) || value < 0.0)
+      throw std::invalid_argument(fmt::format("resume: {} must be finite and >= 0 (got {})", name, value));
+  };
+  non_negative(c.merge_taper, "merge_taper");
+  non_negative(c.ample_clearance, "ample_clearance");
+  non_negative(c.static_clearance, "static_clearance");
   for (double offset : c.detour_offsets)
     if (!std::isfinite(offset) || offset == 0.0)
       throw std::invalid_argument(fmt::format(

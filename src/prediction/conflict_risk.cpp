@@ -130,13 +130,20 @@ std::optional<TrackConflict> ConflictRisk::assess(Time t_now, const Predictor& p
   return c;
 }
 
+ConflictStatus ConflictRisk::check_input(Time t_now, std::span<const StampedPose> robot_future) {
+  if (!std::isfinite(t_now)) return ConflictStatus::kRejectedNotFinite;
+  if (robot_future.empty()) return ConflictStatus::kRejectedNoRobotPose;
+  for (std::size_t i = 0; i < robot_future.size(); ++i) {
+    if (!std::isfinite(robot_future[i].t) || !robot_future[i].pose.t.allFinite())
+      return ConflictStatus::kRejectedNotFinite;
+    if (i > 0 && robot_future[i].t < robot_future[i - 1].t) return ConflictStatus::kRejectedRobotOutOfOrder;
+  }
+  return ConflictStatus::kEvaluated;
+}
+
 double ConflictRisk::clearance(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                                std::span<const StampedPose> robot_future) const {
-  if (!std::isfinite(t_now) || robot_future.empty()) return 0.0;
-  for (std::size_t i = 0; i < robot_future.size(); ++i)
-    if (!std::isfinite(robot_future[i].t) || !robot_future[i].pose.t.allFinite() ||
-        (i > 0 && robot_future[i].t < robot_future[i - 1].t))
-      return 0.0;
+  if (check_input(t_now, robot_future) != ConflictStatus::kEvaluated) return 0.0;
   double least = std::numeric_limits<double>::infinity();
   for (const TrackId id : tracks)
     if (const std::optional<TrackConflict> c = assess(t_now, predictor, id, robot_future))
@@ -153,13 +160,8 @@ ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, 
     out.risk = risk();
     return out;
   };
-  if (!std::isfinite(t_now)) return reject(ConflictStatus::kRejectedNotFinite);
-  if (robot_future.empty()) return reject(ConflictStatus::kRejectedNoRobotPose);
-  for (std::size_t i = 0; i < robot_future.size(); ++i) {
-    if (!std::isfinite(robot_future[i].t) || !robot_future[i].pose.t.allFinite())
-      return reject(ConflictStatus::kRejectedNotFinite);
-    if (i > 0 && robot_future[i].t < robot_future[i - 1].t) return reject(ConflictStatus::kRejectedRobotOutOfOrder);
-  }
+  if (const ConflictStatus status = check_input(t_now, robot_future); status != ConflictStatus::kEvaluated)
+    return reject(status);
   if (has_last_t_ && t_now < last_t_) return reject(ConflictStatus::kRejectedTimeBackwards);
   last_t_ = t_now;
   has_last_t_ = true;

@@ -130,6 +130,9 @@ class ConflictRisk {
     bool counting = false;
   };
 
+  /// What update() and clearance() reject before looking at any track (the time going
+  /// backwards aside, which only update() has a last time for); kEvaluated when none.
+  static ConflictStatus check_input(Time t_now, std::span<const StampedPose> robot_future);
   /// One track against the robot's future (no flag); empty for an id the predictor does not know.
   std::optional<TrackConflict> assess(Time t_now, const Predictor& predictor, TrackId id,
                                       std::span<const StampedPose> robot_future) const;
