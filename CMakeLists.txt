@@ -10,6 +10,17 @@ option(STEPASIDE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(STEPASIDE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(STEPASIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# A second checkout of the same code (CI's fresh clone, another worktree) reuses what the first
+# compiled when ccache is installed (scripts/setup installs it). CCACHE_BASEDIR makes the cache
+# key independent of where the checkout lives.
+option(STEPASIDE_CCACHE "Compile through ccache when it is installed" ON)
+find_program(STEPASIDE_CCACHE_PROGRAM ccache)
+if(STEPASIDE_CCACHE AND STEPASIDE_CCACHE_PROGRAM)
+  set(launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${STEPASIDE_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
+  set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
