@@ -62,6 +62,7 @@ Block& BlockGrid::get_or_allocate(const BlockIndex& b) {
   s->index = b;
   s->touched_frame = kNeverFrame;
   s->has_ever_free_candidates = false;
+  s->ever_free_recheck_frame = kNeverFrame;
   s->stamp_base = kNeverFrame;
   s->voxels.assign(std::size_t{1} << (3 * shift_), Voxel{});
   return *s;

@@ -28,6 +28,9 @@ struct Block {
   /// Kept by EverFreeMap::update: whether a voxel of this block is observed, not ever-free and
   /// unoccupied for the burn-in period, i.e. may become ever-free in the current frame.
   bool has_ever_free_candidates = false;
+  /// Kept by EverFreeMap::update: no voxel of this block can become ever-free before this frame
+  /// (a lower bound), unless un-freeing clears a flag in or next to it, which resets it.
+  std::int32_t ever_free_recheck_frame = kNeverFrame;
   /// Its voxels' stamps count frames from here. After prepare_stamps(frame) it lies at least
   /// kStampHorizon frames before `frame`, and stays put until a frame 65535 past it.
   std::int32_t stamp_base = kNeverFrame;

@@ -37,15 +37,17 @@ struct BlockNeighborhood {
         for (int z = -1; z <= 1; ++z)
           blocks[(x + 1) * 9 + (y + 1) * 3 + (z + 1)] = grid.find(b.index + BlockIndex(x, y, z));
   }
-  /// Whether the voxel at local coordinates (x, y, z), each in [-1, side], is observed and
-  /// unoccupied since frame `free_since` or earlier.
-  bool long_free(int x, int y, int z, std::int32_t free_since) const {
+  /// The first frame at which the voxel at local coordinates (x, y, z), each in [-1, side], is
+  /// or may be observed and unoccupied for `burn_in` frames, as known after frame `frame`'s
+  /// counting: it is long free in `frame` if this is `frame` or earlier. Unobserved space can be
+  /// seen at the earliest in the next frame, and is then occupied (first observed) in it.
+  std::int32_t free_from(int x, int y, int z, std::int32_t frame, int burn_in) const {
     auto outer = [this](int c) { return c < 0 ? 0 : c >= side ? 2 : 1; };
     const Block* b = blocks[outer(x) * 9 + outer(y) * 3 + outer(z)];
-    if (b == nullptr) return false;
+    if (b == nullptr) return frame + 1 + burn_in;
     const int m = side - 1;
     const Voxel& v = b->voxels[(((x & m) << shift | (y & m)) << shift) | (z & m)];
-    return v.weight > 0 && b->frame_of(v.last_occupied) <= free_since;
+    return v.weight > 0 ? b->frame_of(v.last_occupied) + burn_in : frame + 1 + burn_in;
   }
 };
 
@@ -154,31 +156,37 @@ void EverFreeMap::unfree_with_neighbors(const VoxelIndex& v) {
     if (Block* b = grid.find(grid.block_of(u))) {
       b->voxels[grid.local_index(u)].ever_free = false;
       b->has_ever_free_candidates = true;  // it may become ever-free again
+      b->ever_free_recheck_frame = kNeverFrame;
     }
   };
   unfree(v);
   for (const VoxelIndex& d : neighbors_) unfree(v + d);
 }
 
+// A voxel can become ever-free only once its own and every neighbour's last occupancy is
+// burn_in frames old, which happens at a frame known now (free_from). The block remembers the
+// earliest such frame among its voxels that fail, and is skipped until then: most fail on a
+// neighbour that stays occupied or unseen (the floor below, a wall, the edge of the seen space),
+// and are otherwise tested again every frame. Only a frame's counting and un-freeing change
+// what free_from says, and both can only delay it, except that un-freeing resets the block.
 void EverFreeMap::make_ever_free(Block& block, std::int32_t frame) {
-  if (!block.has_ever_free_candidates) return;
+  if (!block.has_ever_free_candidates || frame < block.ever_free_recheck_frame) return;
   const BlockNeighborhood around(map_.blocks(), block);
-  const int side = around.side;
-  const std::int32_t free_since = frame - config_.burn_in_period;
+  const int side = around.side, burn_in = config_.burn_in_period;
+  std::int32_t recheck = std::numeric_limits<std::int32_t>::max();
   int i = 0;
   for (int x = 0; x < side; ++x)
     for (int y = 0; y < side; ++y)
       for (int z = 0; z < side; ++z, ++i) {
         Voxel& v = block.voxels[i];
-        if (v.ever_free || !around.long_free(x, y, z, free_since)) continue;
-        bool all = true;
-        for (const VoxelIndex& d : neighbors_)
-          if (!around.long_free(x + d.x(), y + d.y(), z + d.z(), free_since)) {
-            all = false;  // an unknown or recently occupied neighbour vetoes
-            break;
-          }
-        v.ever_free = all;
+        if (v.ever_free) continue;
+        std::int32_t from = around.free_from(x, y, z, frame, burn_in);
+        for (auto d = neighbors_.begin(); from <= frame && d != neighbors_.end(); ++d)
+          from = around.free_from(x + d->x(), y + d->y(), z + d->z(), frame, burn_in);
+        if (from <= frame) v.ever_free = true;
+        else recheck = std::min(recheck, from);  // an unknown or recently occupied voxel vetoes
       }
+  block.ever_free_recheck_frame = recheck;
 }
 
 }  // namespace stepaside::perception

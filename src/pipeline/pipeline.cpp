@@ -360,7 +360,7 @@ Command Pipeline::step(Time t) {
   std::sort(ids.begin(), ids.end());
   const std::vector<StampedPose> future = robot_future(t, robot);
   const prediction::ConflictAssessment assessment = risk_.update(t, predictor_, ids, future);
-  behavior::BehaviorInput input{t, robot, proactive_ && assessment.risk, std::nullopt, std::nullopt};
+  behavior::BehaviorInput input{t, robot, proactive_ && assessment.risk, std::nullopt, std::nullopt, std::nullopt};
   for (const prediction::TrackConflict& c : assessment.tracks) {
     if (c.risk) {
       const double ttc = std::max(0.0, c.time_of_closest_approach - t);

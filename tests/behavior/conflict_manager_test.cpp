@@ -9,7 +9,7 @@ namespace {
 
 BehaviorInput at(Time t, const Pose2& robot, bool risk = false, std::optional<Pose2> point = std::nullopt,
                  std::optional<double> ttc = std::nullopt) {
-  return {t, robot, risk, ttc, point};
+  return {t, robot, risk, ttc, point, std::nullopt};
 }
 
 int count_entries(const ConflictManager& m, State s) {

@@ -209,6 +209,28 @@ TEST(EverFreeMap, KnowsWhichBlocksMayGainEverFreeVoxels) {
   EXPECT_FALSE(b.has_ever_free_candidates);
 }
 
+// A block whose voxels all wait on a neighbour is not tested again before that neighbour can
+// have been free for the burn-in, and gains its flags exactly then.
+TEST(EverFreeMap, KnowsWhenABlockCanNextGainEverFreeVoxels) {
+  History h({});  // burn-in 5 frames
+  h.observe_free(-8, 15);
+  const Block& b = *h.map().blocks().find({0, 0, 0});
+  h.set(kCenter, 0.1f, 1);  // a surface through frame 6, then gone
+  for (int f = 0; f < 7; ++f) h.update(f);
+  // Last tested in frame 5 (the others had been waiting on the first observation, frame 0),
+  // when kCenter was occupied: nothing can change before frame 10.
+  EXPECT_EQ(b.ever_free_recheck_frame, 10);
+  h.set(kCenter, 0.4f, 1);
+  for (int f = 7; f < 11; ++f) {
+    h.update(f);
+    EXPECT_FALSE(h.ever_free(kCenter + VoxelIndex(1, 0, 0))) << f;
+  }
+  EXPECT_EQ(b.ever_free_recheck_frame, 11) << "tested in frame 10: occupied in frame 6";
+  h.update(11);
+  EXPECT_TRUE(h.ever_free(kCenter));
+  EXPECT_TRUE(h.ever_free(kCenter + VoxelIndex(1, 0, 0)));
+}
+
 PosedCloud points_at(const std::vector<Eigen::Vector3f>& points) {
   PosedCloud c;
   c.points = points;
