@@ -29,7 +29,7 @@ struct Block {
   /// unoccupied for the burn-in period, i.e. may become ever-free in the current frame.
   bool has_ever_free_candidates = false;
   /// Kept by EverFreeMap::update: no voxel of this block can become ever-free before this frame
-  /// (a lower bound), unless un-freeing clears a flag in or next to it, which resets it.
+  /// (a lower bound), unless un-freeing clears a flag in it, which resets it.
   std::int32_t ever_free_recheck_frame = kNeverFrame;
   /// Its voxels' stamps count frames from here. After prepare_stamps(frame) it lies at least
   /// kStampHorizon frames before `frame`, and stays put until a frame 65535 past it.

@@ -164,11 +164,12 @@ void EverFreeMap::unfree_with_neighbors(const VoxelIndex& v) {
 }
 
 // A voxel can become ever-free only once its own and every neighbour's last occupancy is
-// burn_in frames old, which happens at a frame known now (free_from). The block remembers the
-// earliest such frame among its voxels that fail, and is skipped until then: most fail on a
-// neighbour that stays occupied or unseen (the floor below, a wall, the edge of the seen space),
-// and are otherwise tested again every frame. Only a frame's counting and un-freeing change
-// what free_from says, and both can only delay it, except that un-freeing resets the block.
+// burn_in frames old, at a frame known now (free_from). The block remembers the earliest such
+// frame among its voxels that fail, and is skipped until then: most fail on a neighbour that
+// stays occupied or unseen (the floor below, a wall, the edge of the seen space), and were
+// tested again every frame. Later frames' counting can only move a free_from later (a new
+// occupancy, a first observation), so the bound holds; un-freeing makes voxels that were
+// skipped as ever-free candidates again, and resets it.
 void EverFreeMap::make_ever_free(Block& block, std::int32_t frame) {
   if (!block.has_ever_free_candidates || frame < block.ever_free_recheck_frame) return;
   const BlockNeighborhood around(map_.blocks(), block);
