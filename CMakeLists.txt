@@ -16,9 +16,9 @@ option(STEPASIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(STEPASIDE_CCACHE "Compile through ccache when it is installed" ON)
 find_program(STEPASIDE_CCACHE_PROGRAM ccache)
 if(STEPASIDE_CCACHE AND STEPASIDE_CCACHE_PROGRAM)
-  set(launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${STEPASIDE_CCACHE_PROGRAM})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
-  set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
+  set(stepaside_ccache_launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${STEPASIDE_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${stepaside_ccache_launcher})
+  set(CMAKE_C_COMPILER_LAUNCHER ${stepaside_ccache_launcher})
   # Debug information (debug, asan) then names files relative to the checkout: ccache hashes the
   # remapped build directory instead of the real one, and shares those objects too.
   add_compile_options(-fdebug-prefix-map=${PROJECT_SOURCE_DIR}=.)
