@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -198,6 +199,45 @@ TEST(Pipeline, ProactiveOvertakesASlowWalkerOnADetourInsteadOfFollowingThem) {
   EXPECT_TRUE(without.time_to_goal < 0.0 || without.time_to_goal > with.time_to_goal + 5.0)
       << without.time_to_goal << " s against " << with.time_to_goal << " s";
   EXPECT_GT(without.cycles, with.cycles);
+}
+
+// As in crowd_replay's contacts: the robot has stepped aside for someone coming head-on, and a
+// person who does not react (a recorded one) walks up from behind, from 3 m, along the line
+// where it now stands. Returns the least robot-walker centre distance, m. The robot's pose is
+// integrated from its own commands; both people's paths are scripted.
+double walked_up_from_behind(const PipelineConfig& config) {
+  Pipeline p(config);
+  p.set_task(Task::stay(Pose2()), 0.0);
+  Pose2 robot;
+  Command velocity;
+  std::optional<Eigen::Vector2d> behind_from;  // where the walker from behind starts
+  constexpr Time kBehindStart = 4.0;  // s, once the robot has stepped aside
+  double closest = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= 120; ++k) {
+    const Time t = 0.1 * k;
+    std::vector<ObservedPerson> seen{{1, Eigen::Vector2d(8.0 - 1.3 * t, 0.0)}};
+    if (t >= kBehindStart) {
+      if (!behind_from) behind_from = robot.t - Eigen::Vector2d(3.0, 0.0);
+      const Eigen::Vector2d walker = *behind_from + Eigen::Vector2d(1.4 * (t - kBehindStart), 0.0);
+      seen.push_back({2, walker});
+      closest = std::min(closest, (robot.t - walker).norm());
+    }
+    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
+    p.push_points(empty_frame(t));
+    p.push_people(t, seen);
+    const Command c = p.step(t);
+    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
+    robot.yaw += 0.1 * c.wz;
+    velocity = c;
+  }
+  return closest;
+}
+
+TEST(Pipeline, ProactiveStepsOutOfTheWayOfAPersonWalkingUpFromBehind) {
+  // 0.66 m is contact (the robot's 0.36 m and a person's 0.3 m); 1.01 m measured. The crowd's
+  // contacts need more than this (late, noisy tracks among many people: docs/planning.md,
+  // "Selection").
+  EXPECT_GT(walked_up_from_behind({}), 0.9);
 }
 
 TEST(Pipeline, RejectsAnUnknownStrategy) {
