@@ -205,8 +205,8 @@ TEST(Pipeline, ProactiveOvertakesASlowWalkerOnADetourInsteadOfFollowingThem) {
 // person who does not react (a recorded one) walks up from behind, from 3 m, along the line
 // where it now stands. Returns the least robot-walker centre distance, m. The robot's pose is
 // integrated from its own commands; both people's paths are scripted.
-double walked_up_from_behind(const PipelineConfig& config) {
-  Pipeline p(config);
+double walked_up_from_behind() {
+  Pipeline p;
   p.set_task(Task::stay(Pose2()), 0.0);
   Pose2 robot;
   Command velocity;
@@ -237,7 +237,7 @@ TEST(Pipeline, ProactiveStepsOutOfTheWayOfAPersonWalkingUpFromBehind) {
   // 0.66 m is contact (the robot's 0.36 m and a person's 0.3 m); 1.01 m measured. The crowd's
   // contacts need more than this (late, noisy tracks among many people: docs/planning.md,
   // "Selection").
-  EXPECT_GT(walked_up_from_behind({}), 0.9);
+  EXPECT_GT(walked_up_from_behind(), 0.9);
 }
 
 TEST(Pipeline, RejectsAnUnknownStrategy) {
