@@ -9,11 +9,11 @@
 #include <string_view>
 #include <vector>
 #include <thread>
-#include <unistd.h>
 
 #include "ros2/dds.hpp"
 #include "ros2/livox_cdr.hpp"
 #include "ros2/messages.hpp"
+#include "test_domain.hpp"
 
 namespace stepaside::ros2 {
 namespace {
@@ -49,7 +49,7 @@ TEST(Qos, ProfilesAreRos2s) {
 }
 
 TEST(Dds, TwistTravelsBetweenParticipants) {
-  const std::uint32_t domain = 100 + static_cast<std::uint32_t>(::getpid() % 100);
+  const std::uint32_t domain = test::test_domain();
   Participant a(domain), b(domain);
   Writer<geometry_msgs_msg_dds__Twist_> w(a, geometry_msgs_msg_dds__Twist__desc, "/cmd_vel",
                                           QosProfile::default_profile());
@@ -58,8 +58,8 @@ TEST(Dds, TwistTravelsBetweenParticipants) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (w.matched() == 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  // At least: another process on this host may have picked the same domain (parallel ctest),
-  // so its endpoints and messages may show up too; only ours count.
+  // At least: a DDS program outside the tests may use this domain too (test_domain.hpp keeps
+  // only the tests apart), so its endpoints and messages may show up; only ours count.
   ASSERT_GE(w.matched(), 1u) << "the best-effort reader did not match the reliable writer";
   w.write(to_dds(Command{0.5, -0.25, 0.1}));
   std::optional<Command> got;
@@ -79,7 +79,7 @@ TEST(Dds, TwistTravelsBetweenParticipants) {
 
 // The node takes Livox frames as the bytes off the wire and decodes them itself.
 TEST(Dds, ALivoxCustomMsgTakenAsBytesDecodesToPerPointTime) {
-  const std::uint32_t domain = 100 + static_cast<std::uint32_t>((::getpid() + 71) % 100);
+  const std::uint32_t domain = test::test_domain();
   Participant a(domain), b(domain);
   Writer<livox_ros_driver2_msg_dds__CustomMsg_> w(a, livox_ros_driver2_msg_dds__CustomMsg__desc, "/livox/lidar",
                                                   QosProfile::default_profile());
@@ -130,7 +130,7 @@ TEST(Dds, ALivoxCustomMsgTakenAsBytesDecodesToPerPointTime) {
 }
 
 TEST(Dds, ABestEffortWriterDoesNotMatchAReliableReader) {
-  const std::uint32_t domain = 100 + static_cast<std::uint32_t>((::getpid() + 37) % 100);
+  const std::uint32_t domain = test::test_domain();
   Participant a(domain), b(domain);
   Writer<std_msgs_msg_dds__String_> w(a, std_msgs_msg_dds__String__desc, "/state", QosProfile::sensor_data());
   Reader<std_msgs_msg_dds__String_> r(b, std_msgs_msg_dds__String__desc, "/state", QosProfile::default_profile());

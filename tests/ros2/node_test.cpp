@@ -9,11 +9,11 @@
 #include <optional>
 #include <string>
 #include <thread>
-#include <unistd.h>
 
 #include "ros2/dds.hpp"
 #include "ros2/messages.hpp"
 #include "ros2/node.hpp"
+#include "test_domain.hpp"
 
 namespace stepaside::ros2 {
 namespace {
@@ -23,8 +23,6 @@ using std::chrono::milliseconds;
 
 constexpr double kT0 = 1.7e9;      // absolute stamp of period 0, s
 constexpr double kPeriod = 0.1;    // the simulator's and the node's control period, s
-
-std::uint32_t test_domain(int salt) { return 100 + static_cast<std::uint32_t>((::getpid() + salt) % 100); }
 
 Ros2NodeConfig truth_config(std::uint32_t domain) {
   Ros2NodeConfig c;
@@ -137,7 +135,7 @@ void drive(Ros2Node& node, FakeRobot& robot, int first, int last) {
 }
 
 TEST(NodeStaleness, ASlowButSteadyStreamWithTheLidarLastIsNotStale) {
-  const std::uint32_t domain = test_domain(11);
+  const std::uint32_t domain = test::test_domain();
   FakeRobot robot(domain);
   Ros2Node node(truth_config(domain), nullptr);
   ASSERT_TRUE(robot.connected());
@@ -158,7 +156,7 @@ TEST(NodeStaleness, ASlowButSteadyStreamWithTheLidarLastIsNotStale) {
 }
 
 TEST(NodeStaleness, ALidarDropoutStopsTheRobotWithZeroTwistAndSaysWhy) {
-  const std::uint32_t domain = test_domain(23);
+  const std::uint32_t domain = test::test_domain();
   FakeRobot robot(domain);
   Ros2Node node(truth_config(domain), nullptr);
   ASSERT_TRUE(robot.connected());
@@ -182,7 +180,7 @@ TEST(NodeStaleness, ALidarDropoutStopsTheRobotWithZeroTwistAndSaysWhy) {
 }
 
 TEST(NodeStaleness, EverythingFallingSilentStopsOnTheWallClock) {
-  const std::uint32_t domain = test_domain(47);
+  const std::uint32_t domain = test::test_domain();
   FakeRobot robot(domain);
   Ros2Node node(truth_config(domain), nullptr);
   ASSERT_TRUE(robot.connected());
@@ -207,7 +205,7 @@ TEST(NodeStaleness, EverythingFallingSilentStopsOnTheWallClock) {
 // The point-wise odometry needs every IMU sample; sensor_data's depth of 5 kept only the newest
 // 5 of each period's burst (about 70 % lost in the DDS closed loop).
 TEST(NodeInputs, EveryImuSampleOfABurstIsTaken) {
-  const std::uint32_t domain = test_domain(5);
+  const std::uint32_t domain = test::test_domain();
   Ros2Node node(truth_config(domain), nullptr);
   FakeRobot robot(domain);
   ASSERT_TRUE(robot.connected());
@@ -221,7 +219,7 @@ TEST(NodeInputs, EveryImuSampleOfABurstIsTaken) {
 
 // With lidar_format livox_custom the node takes the CustomMsg bytes and decodes them itself.
 TEST(NodeInputs, LivoxCustomMsgFramesAreTakenWithTheirNonFinitePointsCounted) {
-  const std::uint32_t domain = test_domain(6);
+  const std::uint32_t domain = test::test_domain();
   Ros2NodeConfig c = truth_config(domain);
   c.lidar_format = "livox_custom";
   Ros2Node node(c, nullptr);
@@ -230,7 +228,7 @@ TEST(NodeInputs, LivoxCustomMsgFramesAreTakenWithTheirNonFinitePointsCounted) {
                                                       QosProfile::default_profile());
   const auto deadline = Clock::now() + milliseconds(5000);
   while (lidar.matched() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
-  ASSERT_GE(lidar.matched(), 1u);  // another process may share the domain (see dds_test.cpp)
+  ASSERT_GE(lidar.matched(), 1u);  // another DDS program may share the domain (see dds_test.cpp)
   CustomMsgOut out;
   for (int k = 0; k < 3; ++k) {
     PointFrame f;
@@ -254,7 +252,7 @@ TEST(NodeInputs, LivoxCustomMsgFramesAreTakenWithTheirNonFinitePointsCounted) {
 // A robot with a known map may start anywhere in it: full perception's odometry starts at
 // initial_pose with the first LiDAR frame instead of waiting for a static period.
 TEST(NodeInputs, FullPerceptionStartsAtTheInitialPose) {
-  const std::uint32_t domain = test_domain(8);
+  const std::uint32_t domain = test::test_domain();
   Ros2NodeConfig c = truth_config(domain);
   c.pipeline.perception = "full";
   c.initial_pose = {1.0, 2.0, 0.3, 0.5};
