@@ -43,11 +43,15 @@ std::size_t nearest_segment(const std::vector<Eigen::Vector2d>& path, const Eige
 }
 
 // The conventional baseline is teb_local_planner's behaviour: with no feasible band it brakes
-// to a stop. Escaping from a person who walks at the robot (TebConfig::escape_horizon) is the
-// proactive strategy's.
+// to a stop, and its band starts at the measured velocity. Escaping from a person who walks at
+// the robot (TebConfig::escape_horizon) and starting the band at the command the base is
+// speeding up to (TebConfig::start_from_command) are the proactive strategy's.
 planning::TebConfig teb_for(const PipelineConfig& c) {
   planning::TebConfig teb = c.teb;
-  if (c.strategy == "conventional") teb.escape_horizon = 0.0;
+  if (c.strategy == "conventional") {
+    teb.escape_horizon = 0.0;
+    teb.start_from_command = false;
+  }
   return teb;
 }
 
@@ -220,6 +224,14 @@ void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const predic
   request.robot = robot.t;
   request.robot_yaw = robot.yaw;
   request.previous_point = previous_avoidance_point_;
+  // Braking now: one control period at this velocity, then the TEB's deceleration limit.
+  const Command v = perception_->velocity();
+  const Eigen::Vector2d velocity = robot.rotation() * Eigen::Vector2d(v.vx, v.vy);
+  const double speed = velocity.norm();
+  const double deceleration = std::min(config_.teb.acc_lim_x, config_.teb.acc_lim_y);
+  if (speed > 0.0)
+    request.stopping_point = robot.t + velocity / speed *
+                                           (speed * config_.teb.control_period + speed * speed / (2.0 * deceleration));
   request.came_from = came_from_;
   request.people = people;
   planning::AvoidanceChoice choice = selector_.select(local_costmap_, field_, request);

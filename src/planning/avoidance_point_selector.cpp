@@ -207,7 +207,12 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
     fall_back(request, choice);
     return choice;
   }
-  if (field.feasible(request.robot)) choice.candidates.push_back(score(costmap, field, request, request.robot, 0.0));
+  // Staying: where the robot comes to rest if it brakes now. A walking robot cannot stay where
+  // it is, and braking there may carry it into what its band was steering round.
+  const Eigen::Vector2d stay =
+      request.stopping_point && request.stopping_point->allFinite() ? *request.stopping_point : request.robot;
+  if (field.feasible(stay) && (stay == request.robot || field.path_feasible(request.robot, stay)))
+    choice.candidates.push_back(score(costmap, field, request, stay, (stay - request.robot).norm()));
   const Eigen::Vector2d goal = field.goal().position;
   if (goal != request.robot && field.feasible(goal) && field.path_feasible(request.robot, goal))
     choice.candidates.push_back(score(costmap, field, request, goal, (goal - request.robot).norm()));

@@ -22,10 +22,12 @@
 //   - RRT tree (the paper's "full tree extension"), for non-convex free space such as a corridor
 //     with a corner: each sample extends the nearest tree node by at most rrt_step towards it;
 //     every node is a candidate and D is its path length along the tree.
-// The robot's own position is always a candidate when it is feasible, so staying put competes;
-// so is the field's goal x_g when the robot can go straight there, so that the minimum of U_att
-// is not found only as well as the samples happen to fall (in a corridor most of the local map's
-// samples land beyond the walls).
+// Staying is always a candidate when it is feasible, so staying put competes: the robot's own
+// position, or for a walking robot where it comes to rest if it brakes now
+// (AvoidanceRequest::stopping_point, with a straight path there); so is the field's goal x_g
+// when the robot can go straight there, so that the minimum of U_att is not found only as well
+// as the samples happen to fall (in a corridor most of the local map's samples land beyond the
+// walls).
 //
 // While x_g holds a side step whose side is out of reach (AvoidanceGoal::held_side), x* is
 // taken from the candidates on x_g's side of the nearest oncoming person's path; with every
@@ -133,6 +135,9 @@ struct AvoidanceRequest {
   Eigen::Vector2d robot = Eigen::Vector2d::Zero();   ///< x_start, map frame
   double robot_yaw = 0.0;                            ///< rad, map frame: where the robot faces
   std::optional<Eigen::Vector2d> previous_point;     ///< x_prev, the last cycle's x*
+  /// Where the robot comes to rest if it brakes now (unset or non-finite: x_start). It is the
+  /// candidate for staying.
+  std::optional<Eigen::Vector2d> stopping_point;
   std::span<const Eigen::Vector2d> came_from;        ///< the robot's recent positions, oldest first
   std::span<const prediction::PredictedPerson> people;
 };

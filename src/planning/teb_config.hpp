@@ -40,16 +40,27 @@ struct TebConfig {
   /// force_reinit_new_goal_dist).
   double force_reinit_new_goal_dist = 1.0;
 
-  // Limits. TEB's 0.4 / 0.2 m/s and 0.3 rad/s suit a slow wheeled base. These are about two
-  // thirds of the simulated Go1's (sim::BaseLimits) so the lagged base can track the band.
+  // Limits. TEB's 0.4 / 0.2 m/s and 0.3 rad/s suit a slow wheeled base. These are at most two
+  // thirds of the simulated Go1's (sim::BaseLimits) so the lagged base can track the band. The
+  // sideways ones are the full two thirds: stepping aside is how the robot leaves the way of
+  // someone walking up from behind (docs/planning.md, "The band starts at the last command").
   double max_vel_x = 1.0;            ///< m/s forward
   double max_vel_x_backwards = 0.8;  ///< m/s backward (positive)
-  double max_vel_y = 0.5;            ///< m/s sideways; unused by the differential model
+  double max_vel_y = 0.65;           ///< m/s sideways; unused by the differential model
   double max_vel_theta = 1.5;        ///< rad/s
   double acc_lim_x = 1.0;            ///< m/s^2 (TEB 0.5)
-  double acc_lim_y = 0.8;            ///< m/s^2
+  double acc_lim_y = 1.0;            ///< m/s^2
   double acc_lim_theta = 2.0;        ///< rad/s^2 (TEB 0.5)
   double penalty_epsilon = 0.05;     ///< safety margin inside every bound (TEB)
+  /// While the base speeds up toward the last command (per axis: same sign, larger), the band
+  /// starts at that command instead of teb_local_planner's measured velocity. The base follows
+  /// a command with a lag (sim::BaseLimits::tau 0.2 s; a Go1's gait controller alike), so each
+  /// cycle's band began where the base lagged behind, its first segment one acceleration step
+  /// above that, and the robot sped up at about half its limits: stepping aside from someone
+  /// walking up from behind, it went sideways at 0.2 m/s or less for 1.3 s and was walked into
+  /// (crowd_replay, full perception, bench seed 21). Slowing down, the measured velocity is the
+  /// higher one, and the band brakes from it: the base has not come down to the command yet.
+  bool start_from_command = true;
 
   // Static obstacles, with the robot as two circles on its body axis (teb_obstacle_term.hpp):
   // centres at +-footprint_circle_offset, each kept min_obstacle_dist from obstacles. For the
@@ -170,6 +181,8 @@ struct TebConfig {
     v("acc_lim_y", acc_lim_y, "sideways acceleration limit (omnidirectional), m/s^2");
     v("acc_lim_theta", acc_lim_theta, "yaw acceleration limit, rad/s^2");
     v("penalty_epsilon", penalty_epsilon, "margin inside every bound");
+    v("start_from_command", start_from_command,
+      "while the base speeds up toward the last command, the band starts at it (the base lags it) instead of at the measured velocity");
     v("footprint_circle_offset", footprint_circle_offset,
       "the footprint's two circles sit this far ahead of and behind the robot's centre, m");
     v("min_obstacle_dist", min_obstacle_dist, "minimum distance of each footprint circle's centre to obstacles, m");

@@ -182,6 +182,17 @@ Command TimedElasticBand::braking(const Command& previous) const {
           approach(previous.wz, 0.0, config_.acc_lim_theta * h)};
 }
 
+// Per axis: the last command while the base speeds up toward it (same sign, larger), else the
+// measured velocity (TebConfig::start_from_command).
+Command TimedElasticBand::band_start_velocity(const Command& measured) const {
+  if (!config_.start_from_command || !last_command_) return measured;
+  const auto axis = [](double command, double velocity) {
+    return command * velocity >= 0.0 && std::abs(command) > std::abs(velocity) ? command : velocity;
+  };
+  return {axis(last_command_->vx, measured.vx), axis(last_command_->vy, measured.vy),
+          axis(last_command_->wz, measured.wz)};
+}
+
 Command TimedElasticBand::command_from(const TebBand& band, const Command& previous) const {
   const TebConfig& c = config_;
   const Command v = band.segment_velocity(0);
@@ -239,8 +250,9 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
   // that waited for someone keeps its knots (back-and-forth poses the acceleration bounds hold in
   // place) long after they are gone (TEB drops detouring candidates against fresh ones the same
   // way, max_ratio_detours_duration_best_duration).
+  const Command start_velocity = band_start_velocity(request.velocity);
   TebBand fresh(config_, model_);
-  fresh.initialise(request.start, request.velocity, request.goal, interior);
+  fresh.initialise(request.start, start_velocity, request.goal, interior);
   bool warm = band_ && band_->size() >= 2 &&
               (band_->pose(band_->size() - 1).t - request.goal.t).norm() <= config_.force_reinit_new_goal_dist;
   TebBand current = warm ? *band_ : fresh;
@@ -253,7 +265,7 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
     }
   }
   std::vector<TebBand> bands;  // the usable ones, the current band first if it is one
-  const bool current_solved = current.optimise(request.velocity, scene);
+  const bool current_solved = current.optimise(start_velocity, scene);
   if (current_solved) bands.push_back(current);
   result.candidates = 1;
 
@@ -290,9 +302,9 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
       if (!std::all_of(windings.begin(), windings.end(), [&](double o) { return distinct_class(w, o); })) continue;
       windings.push_back(w);
       TebBand band(config_, model_);
-      band.initialise(request.start, request.velocity, request.goal, corners);
+      band.initialise(request.start, start_velocity, request.goal, corners);
       ++result.candidates;
-      if (band.optimise(request.velocity, scene)) bands.push_back(std::move(band));
+      if (band.optimise(start_velocity, scene)) bands.push_back(std::move(band));
     }
   }
 

@@ -14,7 +14,9 @@
 //   4. a band is feasible when its first feasibility_check_no_poses poses (and the midpoints
 //      between them) clear static obstacles and the predicted people;
 //   5. the command for the next control period is the chosen band's first segment velocity,
-//      within the velocity limits and the acceleration limits from the measured velocity. With
+//      within the velocity limits and an acceleration limit's step from the last command. While
+//      the base speeds up toward that command the band starts at it too, not at the measured
+//      velocity, which lags it (TebConfig::start_from_command). With
 //      no feasible band the band is dropped and the robot brakes to a stop within its limits,
 //      unless a person is predicted to come near: then it takes the escape velocity that keeps
 //      it farthest from them (escape_velocity.hpp).
@@ -91,6 +93,8 @@ class TimedElasticBand {
   bool feasible(const TebBand& band, const TebScene& scene) const;
   /// Total time plus selection_obst_cost_scale times the squared clearance violations.
   double selection_cost(const TebBand& band, const TebScene& scene) const;
+  /// Where the band's velocity starts: see TebConfig::start_from_command.
+  Command band_start_velocity(const Command& measured) const;
   /// The band's first segment, within the velocity limits and an acceleration limit's step of
   /// `previous` (the last command, else the measured velocity).
   Command command_from(const TebBand& band, const Command& previous) const;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct Scene {
   Eigen::Vector2d robot = Eigen::Vector2d::Zero();
   double robot_yaw = 0.0;
   std::vector<Eigen::Vector2d> came_from;
+  std::optional<Eigen::Vector2d> stopping_point;
   AvoidancePointConfig config;
   LocalCostmap costmap;
   PotentialField field;
@@ -36,6 +38,7 @@ struct Scene {
     request.robot = robot;
     request.robot_yaw = robot_yaw;
     request.came_from = came_from;
+    request.stopping_point = stopping_point;
     request.people = people;
     return AvoidancePointSelector(config).select(costmap, field, request);
   }
@@ -85,6 +88,33 @@ TEST(AvoidanceScene, AWallOnOneSidePicksTheOpenSide) {
   expect_reachable(scene, choice);
   EXPECT_EQ(scene.field.goal().rule, GoalRule::kMirrorSide);
   EXPECT_GT(choice.point.y(), 1.0) << choice.message;
+}
+
+// Staying put is where the robot comes to rest. Walking at 1 m/s toward a post it was steering
+// round, it cannot stay where it is, and braking straight ahead would carry it into the post
+// (crowd_replay, bench seed 4: x* at the robot, and the TEB braked into a lamp post).
+TEST(AvoidanceScene, AWalkingRobotStaysOnlyWhereItCanStop) {
+  Scene standing;
+  EXPECT_EQ(standing.run().point, standing.robot) << "nobody near: a standing robot stays";
+
+  Scene walking;
+  walking.stopping_point = Eigen::Vector2d(0.56, 0.0);
+  const auto stays_at = [](const AvoidanceChoice& choice, const Eigen::Vector2d& x) {
+    return std::any_of(choice.candidates.begin(), choice.candidates.end(),
+                       [&](const AvoidanceCandidate& c) { return c.position == x; });
+  };
+  const AvoidanceChoice free_ahead = walking.run();
+  expect_reachable(walking, free_ahead);
+  EXPECT_TRUE(stays_at(free_ahead, *walking.stopping_point)) << "staying is where braking brings it";
+  EXPECT_FALSE(stays_at(free_ahead, walking.robot)) << "not where it walks now";
+
+  test::fill(walking.known, 0.7, -0.1, 0.9, 0.1);  // a post 0.7 m ahead: the stop is too close to it
+  const AvoidanceChoice post_ahead = walking.run();
+  expect_reachable(walking, post_ahead);
+  EXPECT_FALSE(walking.field.feasible(*walking.stopping_point));
+  EXPECT_FALSE(stays_at(post_ahead, *walking.stopping_point));
+  EXPECT_FALSE(stays_at(post_ahead, walking.robot));
+  EXPECT_GT((post_ahead.point - Eigen::Vector2d(0.8, 0.0)).norm(), 0.5) << post_ahead.message;
 }
 
 TEST(AvoidanceScene, NarrowCorridorWithAPersonComingRetreatsAlongTheCorridor) {

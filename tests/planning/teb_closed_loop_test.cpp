@@ -24,37 +24,11 @@ OccupancyGrid corridor() {
   return map;
 }
 
-struct ClosedLoopRun {
-  std::vector<Pose2> poses;  ///< one per cycle, after the command was applied
-  std::vector<double> vx;    ///< the command's vx, one per cycle, m/s
-  double max_abs_wz = 0.0;   ///< largest yaw-rate command, rad/s
-  int stalled = 0;           ///< cycles whose band the solver did not move (TebResult::stalled)
-};
-
-// The robot walks toward a local goal `lookahead` m ahead on the centre line (capped at
-// `goal_x`), as the Pipeline's local goal on a global path; the base follows each command with
-// a first-order lag of 0.2 s, like the simulated Go1's.
-ClosedLoopRun walk_the_corridor(double start_y, double goal_x, double seconds, double lookahead = 3.0) {
-  const OccupancyGrid map = corridor();
-  const DistanceField field(map);
-  TimedElasticBand teb(TebConfig{});
-  Pose2 pose(0.0, start_y, 0.0);
+// The base: each command is followed with a first-order lag of 0.2 s, like the simulated Go1's.
+struct LaggedBase {
+  Pose2 pose;
   Command velocity;
-  ClosedLoopRun run;
-  for (int k = 0; k * kPeriod < seconds; ++k) {
-    TebRequest request;
-    request.now = k * kPeriod;
-    request.start = pose;
-    request.velocity = velocity;
-    request.goal = Pose2(std::min(goal_x, pose.x() + lookahead), 0.0, 0.0);
-    const std::vector<Eigen::Vector2d> path{pose.t, request.goal.t};
-    request.path = path;
-    request.field = &field;
-    const TebResult result = teb.plan(request);
-    const Command cmd = result.command;
-    run.stalled += result.stalled ? 1 : 0;
-    run.vx.push_back(cmd.vx);
-    run.max_abs_wz = std::max(run.max_abs_wz, std::abs(cmd.wz));
+  void follow(const Command& cmd) {
     constexpr double kStep = 0.001, kLag = 0.2;
     for (int i = 0; i < static_cast<int>(kPeriod / kStep); ++i) {
       velocity.vx += kStep / kLag * (cmd.vx - velocity.vx);
@@ -63,7 +37,40 @@ ClosedLoopRun walk_the_corridor(double start_y, double goal_x, double seconds, d
       pose.t += pose.rotation() * Eigen::Vector2d(velocity.vx, velocity.vy) * kStep;
       pose.yaw = wrap_angle(pose.yaw + velocity.wz * kStep);
     }
-    run.poses.push_back(pose);
+  }
+};
+
+struct ClosedLoopRun {
+  std::vector<Pose2> poses;  ///< one per cycle, after the command was applied
+  std::vector<double> vx;    ///< the command's vx, one per cycle, m/s
+  double max_abs_wz = 0.0;   ///< largest yaw-rate command, rad/s
+  int stalled = 0;           ///< cycles whose band the solver did not move (TebResult::stalled)
+};
+
+// The robot walks toward a local goal `lookahead` m ahead on the centre line (capped at
+// `goal_x`), as the Pipeline's local goal on a global path, on the lagged base.
+ClosedLoopRun walk_the_corridor(double start_y, double goal_x, double seconds, double lookahead = 3.0) {
+  const OccupancyGrid map = corridor();
+  const DistanceField field(map);
+  TimedElasticBand teb(TebConfig{});
+  LaggedBase base{Pose2(0.0, start_y, 0.0), {}};
+  ClosedLoopRun run;
+  for (int k = 0; k * kPeriod < seconds; ++k) {
+    TebRequest request;
+    request.now = k * kPeriod;
+    request.start = base.pose;
+    request.velocity = base.velocity;
+    request.goal = Pose2(std::min(goal_x, base.pose.x() + lookahead), 0.0, 0.0);
+    const std::vector<Eigen::Vector2d> path{base.pose.t, request.goal.t};
+    request.path = path;
+    request.field = &field;
+    const TebResult result = teb.plan(request);
+    const Command cmd = result.command;
+    run.stalled += result.stalled ? 1 : 0;
+    run.vx.push_back(cmd.vx);
+    run.max_abs_wz = std::max(run.max_abs_wz, std::abs(cmd.wz));
+    base.follow(cmd);
+    run.poses.push_back(base.pose);
   }
   return run;
 }
@@ -103,6 +110,57 @@ TEST(TebClosedLoop, TheSolverKeepsMovingTheBandBehindAGoalThatMovesOn) {
     }
   }
   EXPECT_LE(stalled, 5) << "of " << cycles << " cycles";
+}
+
+// A robot standing in the open, told to step 1.5 m to its left without turning (an avoidance
+// point beside the way of someone behind it), for 3 s: the sideways commands and the lateral
+// positions, one per cycle.
+struct StepAside {
+  std::vector<double> vy, y;
+};
+StepAside step_aside(const TebConfig& config) {
+  TimedElasticBand teb(config);
+  LaggedBase base;
+  StepAside run;
+  for (int k = 0; k * kPeriod < 3.0; ++k) {
+    TebRequest request;
+    request.now = k * kPeriod;
+    request.start = base.pose;
+    request.velocity = base.velocity;
+    request.goal = Pose2(0.0, 1.5, 0.0);
+    const Command cmd = teb.plan(request).command;
+    base.follow(cmd);
+    run.vy.push_back(cmd.vy);
+    run.y.push_back(base.pose.y());
+  }
+  return run;
+}
+
+// Cycles until `values` first reach `level` (values.size() if never).
+std::size_t cycles_to(const std::vector<double>& values, double level) {
+  return static_cast<std::size_t>(std::find_if(values.begin(), values.end(), [&](double v) { return v >= level; }) -
+                                  values.begin());
+}
+
+// While the lagged base speeds up, the band starts at the last command, not at the measured
+// velocity that lags it (TebConfig::start_from_command): the command then rises by the
+// acceleration limit every cycle. Started at the measured velocity, as teb_local_planner's band
+// is, each cycle began where the base lagged behind and the command rose more slowly.
+TEST(TebClosedLoop, SpeedsUpAtItsLimitsOnALaggedBase) {
+  const TebConfig config;
+  const double cruise = config.max_vel_y - config.penalty_epsilon;
+  const auto at_limits = static_cast<std::size_t>(std::ceil(cruise / (config.acc_lim_y * config.control_period)));
+  const StepAside from_command = step_aside(config);
+  EXPECT_LE(cycles_to(from_command.vy, cruise - 1e-6), at_limits);
+  // 0.9 m out (a person's and the robot's half widths and 0.5 m of personal space) as soon as
+  // the limits allow: max_vel_y reached after max_vel_y / acc_lim_y, the rest at max_vel_y; the
+  // lag adds 0.2 s, one control period another 0.1 s, and 0.1 s of slack.
+  const double ramp = config.max_vel_y / config.acc_lim_y;
+  const double seconds = ramp + (0.9 - 0.5 * config.acc_lim_y * ramp * ramp) / config.max_vel_y + 0.4;
+  EXPECT_LE(static_cast<double>(cycles_to(from_command.y, 0.9) + 1) * kPeriod, seconds);
+  TebConfig from_measured_config;
+  from_measured_config.start_from_command = false;
+  EXPECT_GT(cycles_to(step_aside(from_measured_config).vy, cruise - 1e-6), at_limits);
 }
 
 }  // namespace
