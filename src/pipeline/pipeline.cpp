@@ -42,6 +42,16 @@ std::size_t nearest_segment(const std::vector<Eigen::Vector2d>& path, const Eige
   return best;
 }
 
+// Where a robot walking at body-frame velocity v comes to rest if it brakes now: one control
+// period at v (the command holds that long), then the TEB's deceleration limit.
+Eigen::Vector2d stopping_point(const Pose2& robot, const Command& v, const planning::TebConfig& teb) {
+  const Eigen::Vector2d velocity = robot.rotation() * Eigen::Vector2d(v.vx, v.vy);
+  const double speed = velocity.norm();
+  if (!(speed > 0.0)) return robot.t;
+  const double deceleration = std::min(teb.acc_lim_x, teb.acc_lim_y);
+  return robot.t + velocity / speed * (speed * teb.control_period + speed * speed / (2.0 * deceleration));
+}
+
 // The conventional baseline is teb_local_planner's behaviour: with no feasible band it brakes
 // to a stop, and its band starts at the measured velocity. Escaping from a person who walks at
 // the robot (TebConfig::escape_horizon) and starting the band at the command the base is
@@ -224,14 +234,7 @@ void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const predic
   request.robot = robot.t;
   request.robot_yaw = robot.yaw;
   request.previous_point = previous_avoidance_point_;
-  // Braking now: one control period at this velocity, then the TEB's deceleration limit.
-  const Command v = perception_->velocity();
-  const Eigen::Vector2d velocity = robot.rotation() * Eigen::Vector2d(v.vx, v.vy);
-  const double speed = velocity.norm();
-  const double deceleration = std::min(config_.teb.acc_lim_x, config_.teb.acc_lim_y);
-  if (speed > 0.0)
-    request.stopping_point = robot.t + velocity / speed *
-                                           (speed * config_.teb.control_period + speed * speed / (2.0 * deceleration));
+  request.stopping_point = stopping_point(robot, perception_->velocity(), config_.teb);
   request.came_from = came_from_;
   request.people = people;
   planning::AvoidanceChoice choice = selector_.select(local_costmap_, field_, request);
