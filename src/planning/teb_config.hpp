@@ -43,7 +43,8 @@ struct TebConfig {
   // Limits. TEB's 0.4 / 0.2 m/s and 0.3 rad/s suit a slow wheeled base. These are at most two
   // thirds of the simulated Go1's (sim::BaseLimits) so the lagged base can track the band. The
   // sideways ones are the full two thirds: stepping aside is how the robot leaves the way of
-  // someone walking up from behind (docs/planning.md, "The band starts at the last command").
+  // someone walking up from behind (docs/planning.md, "While the base speeds up, the band
+  // starts at the last command").
   double max_vel_x = 1.0;            ///< m/s forward
   double max_vel_x_backwards = 0.8;  ///< m/s backward (positive)
   double max_vel_y = 0.65;           ///< m/s sideways; unused by the differential model
