@@ -16,7 +16,6 @@ const char* to_string(AvoidanceOutcome outcome) {
     case AvoidanceOutcome::kFallbackRetreatAlongPath: return "fallback: retreat along the way the robot came";
     case AvoidanceOutcome::kFallbackAwayFromPeople: return "fallback: retreat away from the people";
     case AvoidanceOutcome::kFallbackStay: return "fallback: stay";
-    case AvoidanceOutcome::kKeptOnGoalSide: return "kept: nothing feasible on the goal's side";
   }
   return "unknown";
 }
@@ -216,6 +215,15 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
   const Eigen::Vector2d goal = field.goal().position;
   if (goal != request.robot && field.feasible(goal) && field.path_feasible(request.robot, goal))
     choice.candidates.push_back(score(costmap, field, request, goal, (goal - request.robot).norm()));
+  // The previous x*, while it is still feasible and reachable: without it, a robot that chose to
+  // stay while walking found next cycle a new stopping point further on, and chose that. By the
+  // corridor's wall, with people passing, it backed away in front of them at 0.6 m/s for 8 s,
+  // stopping point after stopping point (corridor_multi, truth perception, bench seed 5).
+  if (request.previous_point && request.previous_point->allFinite() && *request.previous_point != stay &&
+      *request.previous_point != goal && field.feasible(*request.previous_point) &&
+      field.path_feasible(request.robot, *request.previous_point))
+    choice.candidates.push_back(
+        score(costmap, field, request, *request.previous_point, (*request.previous_point - request.robot).norm()));
   const std::size_t first_sample = choice.candidates.size();
   if (config_.rrt_tree) {
     sample_tree(costmap, field, request, choice);
@@ -230,30 +238,17 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
   // heading: by the corridor's wall only a handful of samples are feasible, on one side one
   // cycle and on the other the next, and x* swapped sides while x_g held its own. The robot,
   // commanded back and forth, stayed in the middle of the corridor (non_yielding, full
-  // perception, seed 20: for 3 s, until the person walked into it). The previous x* is kept only
-  // while still feasible: in a crowd, other people walk into it.
+  // perception, seed 20: for 3 s, until the person walked into it). The previous x* is on that
+  // side while it is still feasible (a candidate above); in a crowd, other people walk into it.
   const std::optional<HalfPlane>& side = field.goal().held_side;
   const auto on_goal_side = [&](const Eigen::Vector2d& x) { return !side || side->violation(x) <= 0.0; };
-  int across = 0;
-  for (const AvoidanceCandidate& c : choice.candidates) across += on_goal_side(c.position) ? 0 : 1;
-  if (side && across > 0 && across == static_cast<int>(choice.candidates.size()) && request.previous_point &&
-      request.previous_point->allFinite() && on_goal_side(*request.previous_point) &&
-      field.feasible(*request.previous_point) && field.path_feasible(request.robot, *request.previous_point)) {
-    choice.outcome = AvoidanceOutcome::kKeptOnGoalSide;
-    choice.point = *request.previous_point;
-    choice.path = {request.robot, choice.point};
-    std::ostringstream why;
-    why << "x* kept at (" << choice.point.x() << ", " << choice.point.y() << "): none of the "
-        << choice.candidates.size() << " feasible candidates lies on the goal's side of the nearest oncoming path";
-    choice.message = why.str();
-    return choice;
-  }
+  const bool some_on_side = std::any_of(choice.candidates.begin(), choice.candidates.end(),
+                                        [&](const AvoidanceCandidate& c) { return on_goal_side(c.position); });
   if (choice.candidates.empty()) {
     fall_back(request, choice);
     return choice;
   }
   // The best on x_g's side if there is one there, else the best of all.
-  const bool some_on_side = across < static_cast<int>(choice.candidates.size());
   const auto best = std::max_element(choice.candidates.begin(), choice.candidates.end(), [&](const auto& a, const auto& b) {
     const bool a_in = !some_on_side || on_goal_side(a.position), b_in = !some_on_side || on_goal_side(b.position);
     if (a_in != b_in) return b_in;

@@ -29,10 +29,12 @@
 // as the samples happen to fall (in a corridor most of the local map's samples land beyond the
 // walls).
 //
+// So is the previous x* while it is still feasible and reachable: a robot that chose to stay
+// while walking would otherwise find a new stopping point further on each cycle, and follow it.
+//
 // While x_g holds a side step whose side is out of reach (AvoidanceGoal::held_side), x* is
-// taken from the candidates on x_g's side of the nearest oncoming person's path; with every
-// feasible candidate across it, the previous x* is kept if it lies on that side and is still
-// feasible and reachable.
+// taken from the candidates on x_g's side of the nearest oncoming person's path, the previous
+// x* among them, when there are any.
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
 // fallback_distance along the way the robot came (its recent positions), unless that way leads
@@ -111,9 +113,6 @@ enum class AvoidanceOutcome {
   kFallbackRetreatAlongPath,  ///< nothing feasible: back along the way the robot came
   kFallbackAwayFromPeople,    ///< nothing feasible, no way back (or it leads to someone): away from the people
   kFallbackStay,              ///< nothing feasible, no past path, nobody around: stay
-  /// While x_g holds its side, feasible candidates only across the nearest oncoming path: the
-  /// previous x* (on x_g's side, still feasible) is kept.
-  kKeptOnGoalSide,
 };
 const char* to_string(AvoidanceOutcome outcome);
 

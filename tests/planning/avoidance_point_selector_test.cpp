@@ -27,6 +27,7 @@ struct Scene {
   double robot_yaw = 0.0;
   std::vector<Eigen::Vector2d> came_from;
   std::optional<Eigen::Vector2d> stopping_point;
+  std::optional<Eigen::Vector2d> previous_point;
   AvoidancePointConfig config;
   LocalCostmap costmap;
   PotentialField field;
@@ -39,6 +40,7 @@ struct Scene {
     request.robot_yaw = robot_yaw;
     request.came_from = came_from;
     request.stopping_point = stopping_point;
+    request.previous_point = previous_point;
     request.people = people;
     return AvoidancePointSelector(config).select(costmap, field, request);
   }
@@ -115,6 +117,30 @@ TEST(AvoidanceScene, AWalkingRobotStaysOnlyWhereItCanStop) {
   EXPECT_FALSE(stays_at(post_ahead, *walking.stopping_point));
   EXPECT_FALSE(stays_at(post_ahead, walking.robot));
   EXPECT_GT((post_ahead.point - Eigen::Vector2d(0.8, 0.0)).norm(), 0.5) << post_ahead.message;
+}
+
+// A robot backing up by the corridor wall chose last cycle to stay, at its stopping point then.
+// This cycle its stopping point lies further back; the last x* still competes, and it wins:
+// without it, x* was the new stopping point each cycle and the robot backed away in front of
+// the people for 8 s (corridor_multi, truth perception, bench seed 5).
+TEST(AvoidanceScene, ARobotThatChoseToStayKeepsItsPointRatherThanItsNextStoppingPoint) {
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);  // the paper's 2.2 m corridor
+  test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
+  scene.robot = {0.0, -0.73};
+  scene.stopping_point = Eigen::Vector2d(-0.3, -0.73);  // backing up at 0.6 m/s
+  scene.previous_point = Eigen::Vector2d(-0.05, -0.73);
+  scene.people = {{1, {3.0, 0.1}, {-1.0, 0.0}}};
+  const AvoidanceChoice kept = scene.run();
+  expect_reachable(scene, kept);
+  EXPECT_EQ(kept.point, *scene.previous_point) << kept.message;
+
+  // A previous x* that has turned infeasible (the person's footprint covers it) is no candidate.
+  scene.previous_point = Eigen::Vector2d(1.0, 0.1);
+  ASSERT_FALSE(scene.field.feasible(*scene.previous_point));
+  const AvoidanceChoice moved = scene.run();
+  expect_reachable(scene, moved);
+  for (const AvoidanceCandidate& c : moved.candidates) EXPECT_NE(c.position, *scene.previous_point);
 }
 
 TEST(AvoidanceScene, NarrowCorridorWithAPersonComingRetreatsAlongTheCorridor) {
@@ -252,21 +278,23 @@ TEST(AvoidanceScene, WhileTheGoalHoldsItsSideXStarStaysThere) {
               scene.field.path_feasible(scene.robot, *request.previous_point));
   const AvoidancePointSelector selector(scene.config);
   const AvoidanceChoice held = selector.select(scene.costmap, scene.field, request);
+  EXPECT_EQ(held.outcome, AvoidanceOutcome::kSelected) << held.message;
   EXPECT_LT(held.point.y(), 0.0) << held.message;
-  const bool sampled_in_recess = std::any_of(held.candidates.begin(), held.candidates.end(),
-                                             [](const AvoidanceCandidate& c) { return c.position.y() < 0.0; });
-  EXPECT_EQ(held.outcome, sampled_in_recess ? AvoidanceOutcome::kSelected : AvoidanceOutcome::kKeptOnGoalSide)
-      << held.message;
-  // Few samples, none in the recess: the previous x*, still feasible there, is kept.
+  // Few samples, none in the recess: the previous x*, still feasible there, is the one
+  // candidate on the goal's side. Without the goal's pull (w_pot 0) and the hysteresis, staying
+  // across scores better; the previous x* is taken all the same.
   AvoidancePointConfig few = scene.config;
   few.samples = 20;
+  few.w_pot = 0.0;
+  few.w_hyst = 0.0;
   const AvoidanceChoice kept = AvoidancePointSelector(few).select(scene.costmap, scene.field, request);
-  ASSERT_FALSE(kept.candidates.empty());
-  ASSERT_TRUE(std::none_of(kept.candidates.begin(), kept.candidates.end(),
-                           [](const AvoidanceCandidate& c) { return c.position.y() < 0.0; }));
-  EXPECT_EQ(kept.outcome, AvoidanceOutcome::kKeptOnGoalSide) << kept.message;
+  const auto in_recess = [](const AvoidanceCandidate& c) { return c.position.y() < 0.0; };
+  ASSERT_EQ(std::count_if(kept.candidates.begin(), kept.candidates.end(), in_recess), 1);
+  EXPECT_EQ(kept.outcome, AvoidanceOutcome::kSelected) << kept.message;
   EXPECT_EQ(kept.point, *request.previous_point);
-  EXPECT_NE(kept.message.find("goal's side"), std::string::npos) << kept.message;
+  EXPECT_TRUE(std::any_of(kept.candidates.begin(), kept.candidates.end(),
+                          [&](const AvoidanceCandidate& c) { return c.score > kept.candidates[kept.best].score; }))
+      << "the test no longer shows the hold: the kept point is the best anyway";
   // A previous x* that is no longer feasible is not kept: the best candidate is taken, across.
   request.previous_point = Eigen::Vector2d(0.4, -0.3);
   ASSERT_FALSE(scene.field.feasible(*request.previous_point));
