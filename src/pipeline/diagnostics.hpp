@@ -39,6 +39,9 @@ struct CycleDiagnostics {
   std::optional<Pose2> target;  ///< what the local planner drove to
 
   std::vector<TrackDiagnostics> tracks;
+  /// The robot's future the conflict test judged (Pipeline::robot_future): its pose when idle,
+  /// its course when navigating, and while it yields the course it would resume on.
+  std::vector<StampedPose> robot_future;
   bool risk = false;
   std::optional<double> time_to_conflict;  ///< s, of the most urgent risky track
 

@@ -267,10 +267,14 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
     return {};
   }
   const bool follow_path = decision.navigating && decision.state != behavior::State::kAvoiding;
-  // While avoiding, the global path is kept (not followed): it is the interrupted course that
-  // robot_future() tests for resuming.
-  if (follow_path) update_global_path(t, robot, *decision.target);
-  else if (!decision.navigating) global_path_.clear();
+  // While avoiding, the global path is not followed but still replanned from where the robot
+  // is: it is the course the robot resumes on, which robot_future() tests. Kept from before the
+  // avoidance, the course ran straight from the robot to the path's next vertex, through the
+  // wall of the doorway; judged clear there, the robot resumed on the planned path through the
+  // door, toward the person it had yielded to, and yielded again (doorway, full perception,
+  // bench seed 5).
+  if (decision.navigating) update_global_path(t, robot, behavior_.task().goal);
+  else global_path_.clear();
 
   planning::TebRequest request;
   request.now = t;
@@ -373,8 +377,8 @@ Command Pipeline::step(Time t) {
   std::vector<prediction::TrackId> ids;
   for (const auto& [id, seen] : last_seen_) ids.push_back(id);
   std::sort(ids.begin(), ids.end());
-  const std::vector<StampedPose> future = robot_future(t, robot);
-  const prediction::ConflictAssessment assessment = risk_.update(t, predictor_, ids, future);
+  diagnostics_.robot_future = robot_future(t, robot);
+  const prediction::ConflictAssessment assessment = risk_.update(t, predictor_, ids, diagnostics_.robot_future);
   behavior::BehaviorInput input{t, robot, proactive_ && assessment.risk, std::nullopt, std::nullopt, std::nullopt};
   for (const prediction::TrackConflict& c : assessment.tracks) {
     if (c.risk) {

@@ -201,6 +201,80 @@ TEST(Pipeline, ProactiveOvertakesASlowWalkerOnADetourInsteadOfFollowingThem) {
   EXPECT_GT(without.cycles, with.cycles);
 }
 
+// The doorway scenario: a wall across the room at x = 0 with a 1 m door; the robot walks from
+// (-4.5, 0) to (4.5, 0) and a person comes through the door the other way, then turns off
+// toward the side the robot stepped aside to. While the robot yields, the course the conflict
+// test judges for resuming is the one it would walk, through the door: kept from before the
+// avoidance, it ran straight from the robot through the wall, and in the doorway scenario (full
+// perception, bench seed 5) the robot resumed toward the person on the real path and yielded
+// again. The robot's pose is integrated from its own commands; the person's path is scripted.
+TEST(Pipeline, WhileYieldingTheCourseJudgedForResumingIsOneTheRobotCanWalk) {
+  OccupancyGrid map(320, 240, 0.05, {-8.0, -6.0});
+  for (int r = 0; r < map.height; ++r)
+    for (int c = 0; c < map.width; ++c) {
+      const Eigen::Vector2d x = map.center_of(c, r);
+      if (std::abs(x.x()) < 0.1 && std::abs(x.y()) > 0.5) map.at(c, r) = OccupancyGrid::kOccupied;
+    }
+  const auto crosses_wall = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.02));
+    for (int i = 0; i <= n; ++i) {
+      const std::optional<Eigen::Vector2i> cell = map.cell_of(a + (n ? double(i) / n : 0.0) * (b - a));
+      if (cell && map.occupied(cell->x(), cell->y())) return true;
+    }
+    return false;
+  };
+  const PipelineConfig config;
+  Pipeline p(config, &map);
+  const Eigen::Vector2d goal(4.5, 0.0);
+  p.set_task(Task::go_to(Pose2(goal, 0.0)), 0.0);
+  Pose2 robot(-3.0, 0.0, 0.0);
+  Command velocity;
+  const std::vector<Eigen::Vector2d> walk = {{5.0, 0.4}, {1.0, 0.0}, {-1.0, 0.0}, {-5.0, 2.5}};
+  const auto person_at = [&](Time t) {
+    double s = std::max(0.0, 1.2 * (t - 3.5));
+    for (std::size_t i = 1; i < walk.size(); ++i) {
+      const double length = (walk[i] - walk[i - 1]).norm();
+      if (s <= length) return Eigen::Vector2d(walk[i - 1] + s / length * (walk[i] - walk[i - 1]));
+      s -= length;
+    }
+    return walk.back();
+  };
+  double reached = -1.0;
+  std::optional<Time> avoiding_since;
+  int judged = 0, through_wall = 0;
+  for (int k = 1; k <= 270 && reached < 0.0; ++k) {
+    const Time t = 0.1 * k;
+    const ObservedPerson seen{1, person_at(t)};
+    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
+    p.push_points(empty_frame(t));
+    p.push_people(t, std::span(&seen, 1));
+    const Command c = p.step(t);
+    const CycleDiagnostics& d = p.diagnostics();
+    if (d.state != behavior::State::kAvoiding) avoiding_since.reset();
+    else if (!avoiding_since) avoiding_since = t;
+    // Once the global path has been replanned since the avoidance began (the future is laid
+    // out before this cycle's replanning).
+    if (avoiding_since && t - *avoiding_since > config.replan_period + 0.15) {
+      ++judged;
+      for (std::size_t i = 1; i < d.robot_future.size(); ++i)
+        if (crosses_wall(d.robot_future[i - 1].pose.t.head<2>(), d.robot_future[i].pose.t.head<2>())) {
+          ++through_wall;
+          break;
+        }
+    }
+    if ((robot.t - goal).norm() < 0.25) reached = t;
+    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
+    robot.yaw += 0.1 * c.wz;
+    velocity = c;
+  }
+  EXPECT_GT(judged, 10) << "the robot no longer yields long enough for the test";
+  EXPECT_EQ(through_wall, 0) << "of " << judged << " cycles";
+  int cycles = 0;
+  for (const behavior::Transition& tr : p.behavior().transitions()) cycles += tr.to == behavior::State::kAvoiding;
+  EXPECT_EQ(cycles, 1);
+  EXPECT_GT(reached, 0.0) << "the goal was not reached in 27 s";
+}
+
 // As in crowd_replay's contacts: the robot has stepped aside for someone coming head-on, and a
 // person who does not react (a recorded one) walks up from behind, from 3 m, along the line
 // where it now stands. Returns the least robot-walker centre distance, m. The robot's pose is
