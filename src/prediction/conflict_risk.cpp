@@ -46,10 +46,10 @@ double uncertain_distance(const Eigen::Vector2d& e, const Eigen::Matrix2d& covar
 ConflictRisk::ConflictRisk(const ConflictRiskConfig& c) : config_(c) {
   const auto non_negative = [](double x) { return std::isfinite(x) && x >= 0.0; };
   if (!non_negative(c.max_velocity_sigma) || !non_negative(c.safety_radius) || !non_negative(c.uncertainty_sigmas) ||
-      !non_negative(c.rise_time) || !non_negative(c.clear_time) || !non_negative(c.clear_margin))
+      !non_negative(c.clear_uncertainty_sigmas) || !non_negative(c.rise_time) || !non_negative(c.clear_time) || !non_negative(c.clear_margin))
     throw std::invalid_argument(
-        "conflict risk: max_velocity_sigma, safety_radius, uncertainty_sigmas, rise_time, clear_time and "
-        "clear_margin must be finite and >= 0");
+        "conflict risk: max_velocity_sigma, safety_radius, uncertainty_sigmas, clear_uncertainty_sigmas, "
+        "rise_time, clear_time and clear_margin must be finite and >= 0");
 }
 
 bool ConflictRisk::risk() const {
@@ -93,16 +93,18 @@ std::optional<TrackConflict> ConflictRisk::assess(Time t_now, const Predictor& p
     samples.insert(samples.end(), horizon.begin(), horizon.end());
   }
 
-  const double k = config_.uncertainty_sigmas;
   c.min_distance = std::numeric_limits<double>::infinity();
   c.min_distance_with_uncertainty = std::numeric_limits<double>::infinity();
+  c.min_distance_for_clearing = std::numeric_limits<double>::infinity();
   const auto consider = [&](Time t, const Eigen::Vector2d& e, const Eigen::Matrix2d& covariance) {
     c.min_distance = std::min(c.min_distance, e.norm());
-    const double du = uncertain_distance(e, covariance, k);
+    const double du = uncertain_distance(e, covariance, config_.uncertainty_sigmas);
     if (du < c.min_distance_with_uncertainty) {
       c.min_distance_with_uncertainty = du;
       c.time_of_closest_approach = t;
     }
+    c.min_distance_for_clearing =
+        std::min(c.min_distance_for_clearing, uncertain_distance(e, covariance, config_.clear_uncertainty_sigmas));
   };
   Eigen::Vector2d e_prev = samples[0].mean - robot_position_at(robot_future, samples[0].t);
   c.current_distance = e_prev.norm();
@@ -126,7 +128,7 @@ std::optional<TrackConflict> ConflictRisk::assess(Time t_now, const Predictor& p
   c.predicted_conflict = c.min_distance_with_uncertainty < config_.safety_radius;
   // The minimum includes the present, so a clear prediction also means the person has left the
   // safety zone (by clear_margin and the ellipse): a person standing close keeps the flag up.
-  c.clear = c.min_distance_with_uncertainty > config_.safety_radius + config_.clear_margin;
+  c.clear = c.min_distance_for_clearing > config_.safety_radius + config_.clear_margin;
   return c;
 }
 
@@ -147,7 +149,7 @@ double ConflictRisk::clearance(Time t_now, const Predictor& predictor, std::span
   double least = std::numeric_limits<double>::infinity();
   for (const TrackId id : tracks)
     if (const std::optional<TrackConflict> c = assess(t_now, predictor, id, robot_future))
-      least = std::min(least, c->min_distance_with_uncertainty);
+      least = std::min(least, c->min_distance_for_clearing);
   return least;
 }
 

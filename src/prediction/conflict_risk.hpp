@@ -9,10 +9,12 @@
 // two samples person and robot move linearly, so the closest approach of the means is found
 // exactly per interval, not only at the samples.
 //
-// The distance "with the prediction's uncertainty" is the centre distance minus the reach of the
-// person's k-sigma ellipse towards the robot, k sqrt(u^T Sigma u) with u the unit vector from
-// robot to person: that is the distance from the robot to the ellipse's supporting line, a lower
-// bound on the distance to the ellipse itself, so the test errs on the safe side.
+// The distance "with the prediction's uncertainty" is the centre distance minus k standard
+// deviations of the prediction towards the robot, k sqrt(u^T Sigma u) with u the unit vector
+// from robot to person: the distance from the robot to the supporting line of the person's
+// k-sigma ellipse, which the person crosses toward the robot with probability 1 - Phi(k). A
+// conflict is predicted at k = 1.645 (5%); clearing measures at the 95% ellipse's k = 2.447
+// (0.7%), so a flag, once up, comes down only when even that bound has left the safe zone.
 //
 // The risk flag of a track rises once the uncertain distance has stayed under the safety radius
 // for rise_time, and clears once it has stayed over safety_radius + clear_margin for clear_time,
@@ -44,8 +46,16 @@ struct ConflictRiskConfig {
   /// Centre-to-centre distance of the safe zone: a Go1's 0.36 m circumscribed radius, a person's
   /// 0.3 m, and 0.54 m of personal space (the near edge of Hall's 0.45-1.2 m personal zone).
   double safety_radius = 1.2;
-  /// sqrt(5.991): the 95% ellipse of a 2D Gaussian, the level the predictor's coverage is tuned to.
-  double uncertainty_sigmas = 2.447;
+  /// A conflict is predicted when the person may come within safety_radius with 5% probability:
+  /// 1.645 is the one-sided 95% bound of the prediction's spread toward the robot. (The 95%
+  /// ellipse's reach, 2.447, is a 0.7% bound in that direction: it flagged people walking past
+  /// 2.7 m to the side, and in the crowd the robot yielded to them.)
+  double uncertainty_sigmas = 1.645;
+  /// Clearing asks more: the distance less the reach of the 95% ellipse the predictor is
+  /// calibrated to, sqrt(5.991). With the rise's 1.645 here too, the robot resumed in front of
+  /// someone crossing its way, 1.2 s into avoiding, and yielded again (hall_crossing, 1 of 20
+  /// runs with each perception).
+  double clear_uncertainty_sigmas = 2.447;
   /// Two LiDAR frames: one spurious prediction does not start an avoidance.
   double rise_time = 0.1;
   /// A second of predicted safety before the robot resumes its task.
@@ -59,7 +69,10 @@ struct ConflictRiskConfig {
       "velocity standard deviation under which a track's horizon is trusted (else only its present), m/s");
     v("safety_radius", safety_radius, "robot-person centre distance under which a conflict is predicted, m");
     v("uncertainty_sigmas", uncertainty_sigmas,
-      "how many standard deviations of the prediction are taken off the distance (2.447 = 95% ellipse)");
+      "standard deviations of the prediction (toward the robot) taken off the distance to predict a conflict "
+      "(1.645: the one-sided 95% bound)");
+    v("clear_uncertainty_sigmas", clear_uncertainty_sigmas,
+      "standard deviations taken off the distance to count toward clearing (2.447: the 95% ellipse)");
     v("rise_time", rise_time, "how long a predicted conflict must persist before the risk flag rises, s");
     v("clear_time", clear_time, "how long the prediction must stay clear before the risk flag clears, s");
     v("clear_margin", clear_margin, "extra distance beyond safety_radius the prediction must keep to clear, m");
@@ -70,13 +83,16 @@ struct ConflictRiskConfig {
 struct TrackConflict {
   TrackId id = 0;
   double min_distance = 0.0;  ///< m, predicted mean to robot over [t, t + horizon] (only t if untrusted)
-  double min_distance_with_uncertainty = 0.0;  ///< m, the same less the ellipse's reach (>= 0)
+  /// m, the same less uncertainty_sigmas standard deviations toward the robot (>= 0): the rise's test
+  double min_distance_with_uncertainty = 0.0;
   Time time_of_closest_approach = 0.0;         ///< s, absolute, of min_distance_with_uncertainty
+  /// m, the same less clear_uncertainty_sigmas standard deviations: the clearing's test
+  double min_distance_for_clearing = 0.0;
   double current_distance = 0.0;               ///< m, person (predicted to t) to the robot at t
   bool horizon_trusted = false;                ///< velocity known well enough (max_velocity_sigma)
   bool in_safety_zone = false;                 ///< current_distance < safety_radius
   bool predicted_conflict = false;             ///< min_distance_with_uncertainty < safety_radius now
-  bool clear = false;  ///< min_distance_with_uncertainty > safety_radius + clear_margin: counts toward clearing
+  bool clear = false;  ///< min_distance_for_clearing > safety_radius + clear_margin: counts toward clearing
   bool risk = false;                           ///< the hysteresis-filtered flag
 };
 
@@ -110,10 +126,11 @@ class ConflictRisk {
   ConflictAssessment update(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                             std::span<const StampedPose> robot_future);
 
-  /// The least uncertain distance (min_distance_with_uncertainty) of the listed tracks'
-  /// predictions to `robot_future`, without touching any flag: the test of a course the robot
-  /// is not on, such as a way to resume other than the interrupted one. The course is clear
-  /// (what counts toward clearing a flag) when this exceeds safety_radius + clear_margin.
+  /// The least uncertain distance as the clearing measures it (min_distance_for_clearing) of
+  /// the listed tracks' predictions to `robot_future`, without touching any flag: the test of a
+  /// course the robot is not on, such as a way to resume other than the interrupted one. The
+  /// course is clear (what counts toward clearing a flag) when this exceeds safety_radius +
+  /// clear_margin.
   /// Unknown ids are skipped (+inf with none left). What update() rejects (a time or pose that
   /// is not finite, an empty future, poses out of time order) gives 0: never clear.
   double clearance(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,

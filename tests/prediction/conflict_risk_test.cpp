@@ -41,6 +41,7 @@ TEST(ConflictRisk, HeadOnWalkerRaisesRiskAfterRiseTimeWithTheTimeOfClosestApproa
   // In 3 s the mean comes to 1.2 m; with its 95% ellipse it reaches the robot.
   EXPECT_NEAR(c.min_distance, 1.2, 0.1);
   EXPECT_LT(c.min_distance_with_uncertainty, 0.2);
+  EXPECT_LE(c.min_distance_for_clearing, c.min_distance_with_uncertainty) << "clearing asks more";
   EXPECT_TRUE(c.predicted_conflict);
   EXPECT_FALSE(c.in_safety_zone);
   EXPECT_GT(c.time_of_closest_approach, 3.0);
@@ -69,6 +70,32 @@ TEST(ConflictRisk, PersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
   }
   EXPECT_GT(min_uncertain, risk.config().safety_radius);
   EXPECT_LT(min_uncertain, 3.0);  // the uncertainty was taken into account
+}
+
+// The crowd's false alarm: the robot walks along +x at 0.8 m/s, and a person walking the same
+// way at 1.4 m/s overtakes it 2.4 m to the side. Their means never come nearer than 2.4 m; only
+// the 3 s prediction's spread does. At the one-sided 95% bound toward the robot that is no
+// conflict; at the 95% ellipse's reach it was, and the robot stopped to yield.
+TEST(ConflictRisk, APersonOvertakingWellToTheSideOfAWalkingRobotRaisesNoRisk) {
+  const auto raised = [](const ConflictRiskConfig& config) {
+    Predictor predictor;
+    ConflictRisk risk(config);
+    const std::vector<TrackId> ids = {kId};
+    bool any = false;
+    for (int k = 0; k <= 80; ++k) {
+      const double t = 0.1 * k;
+      predictor.update(kId, t, Eigen::Vector2d(-4.0 + 1.4 * t, 2.4));
+      std::vector<StampedPose> robot;
+      for (int i = 0; i <= 30; ++i)
+        robot.push_back({t + 0.1 * i, Pose3::from_pose2(Pose2(0.8 * (t + 0.1 * i), 0.0, 0.0))});
+      any = any || risk.update(t, predictor, ids, robot).risk;
+    }
+    return any;
+  };
+  EXPECT_FALSE(raised({}));
+  ConflictRiskConfig ellipse;
+  ellipse.uncertainty_sigmas = ellipse.clear_uncertainty_sigmas;
+  EXPECT_TRUE(raised(ellipse)) << "the test no longer shows the false alarm";
 }
 
 TEST(ConflictRisk, DoesNotFlipFlopWhenThePredictionWobblesAtTheThreshold) {
@@ -157,10 +184,10 @@ TEST(ConflictRisk, ClearanceTestsAnotherCourseWithoutTouchingTheFlag) {
   risk.update(1.0, predictor, ids, idle_robot_at(0.0, 0.0));
   const ConflictAssessment at_risk = risk.update(1.1, predictor, ids, idle_robot_at(0.0, 0.0));
   ASSERT_TRUE(at_risk.risk);
-  // The course in force gives what update() found; 4 m to the side the robot is clear of the
-  // walker (beyond safety_radius + clear_margin).
+  // The course in force gives what update()'s clearing test found; 4 m to the side the robot
+  // is clear of the walker (beyond safety_radius + clear_margin).
   EXPECT_DOUBLE_EQ(risk.clearance(1.1, predictor, ids, idle_robot_at(0.0, 0.0)),
-                   at_risk.tracks[0].min_distance_with_uncertainty);
+                   at_risk.tracks[0].min_distance_for_clearing);
   const double clear = risk.config().safety_radius + risk.config().clear_margin;
   EXPECT_GT(risk.clearance(1.1, predictor, ids, idle_robot_at(0.0, 4.0)), clear);
   // Walking towards them along y = 4 is clear too; walking back to y = 0 is not.
@@ -251,6 +278,9 @@ TEST(ConflictRisk, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
   config = {};
   config.clear_time = kNaN;
+  EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
+  config = {};
+  config.clear_uncertainty_sigmas = -1.0;
   EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
 }
 
