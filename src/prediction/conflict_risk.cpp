@@ -46,7 +46,8 @@ double uncertain_distance(const Eigen::Vector2d& e, const Eigen::Matrix2d& covar
 ConflictRisk::ConflictRisk(const ConflictRiskConfig& c) : config_(c) {
   const auto non_negative = [](double x) { return std::isfinite(x) && x >= 0.0; };
   if (!non_negative(c.max_velocity_sigma) || !non_negative(c.safety_radius) || !non_negative(c.uncertainty_sigmas) ||
-      !non_negative(c.clear_uncertainty_sigmas) || !non_negative(c.rise_time) || !non_negative(c.clear_time) || !non_negative(c.clear_margin))
+      !non_negative(c.clear_uncertainty_sigmas) || !non_negative(c.rise_time) || !non_negative(c.clear_time) ||
+      !non_negative(c.clear_margin))
     throw std::invalid_argument(
         "conflict risk: max_velocity_sigma, safety_radius, uncertainty_sigmas, clear_uncertainty_sigmas, "
         "rise_time, clear_time and clear_margin must be finite and >= 0");

@@ -17,7 +17,8 @@
 // (0.7%), so a flag, once up, comes down only when even that bound has left the safe zone.
 //
 // The risk flag of a track rises once the uncertain distance has stayed under the safety radius
-// for rise_time, and clears once it has stayed over safety_radius + clear_margin for clear_time,
+// for rise_time, and clears once the clearing's (at the 95% ellipse) has stayed over
+// safety_radius + clear_margin for clear_time,
 // so the robot does not flip between avoiding and resuming as the prediction wobbles. The
 // minimum starts at the present, so clearing also requires the person to have left the safety
 // zone: someone who stopped close to the robot keeps the flag up.
