@@ -240,7 +240,7 @@ TEST(Pipeline, WhileYieldingTheCourseJudgedForResumingIsOneTheRobotCanWalk) {
     return walk.back();
   };
   double reached = -1.0;
-  std::optional<Time> avoiding_since;
+  Time avoiding_since = -1.0;  // s, -1: not avoiding
   int judged = 0, through_wall = 0;
   for (int k = 1; k <= 270 && reached < 0.0; ++k) {
     const Time t = 0.1 * k;
@@ -250,11 +250,11 @@ TEST(Pipeline, WhileYieldingTheCourseJudgedForResumingIsOneTheRobotCanWalk) {
     p.push_people(t, std::span(&seen, 1));
     const Command c = p.step(t);
     const CycleDiagnostics& d = p.diagnostics();
-    if (d.state != behavior::State::kAvoiding) avoiding_since.reset();
-    else if (!avoiding_since) avoiding_since = t;
+    if (d.state != behavior::State::kAvoiding) avoiding_since = -1.0;
+    else if (avoiding_since < 0.0) avoiding_since = t;
     // Once the global path has been replanned since the avoidance began (the future is laid
     // out before this cycle's replanning).
-    if (avoiding_since && t - *avoiding_since > config.replan_period + 0.15) {
+    if (avoiding_since >= 0.0 && t - avoiding_since > config.replan_period + 0.15) {
       ++judged;
       for (std::size_t i = 1; i < d.robot_future.size(); ++i)
         if (crosses_wall(d.robot_future[i - 1].pose.t.head<2>(), d.robot_future[i].pose.t.head<2>())) {
