@@ -183,7 +183,8 @@ struct TebConfig {
     v("acc_lim_theta", acc_lim_theta, "yaw acceleration limit, rad/s^2");
     v("penalty_epsilon", penalty_epsilon, "margin inside every bound");
     v("start_from_command", start_from_command,
-      "while the base speeds up toward the last command, the band starts at it (the base lags it) instead of at the measured velocity");
+      "while the base speeds up toward the last command, the band starts at it (the base lags it) instead of at the "
+      "measured velocity");
     v("footprint_circle_offset", footprint_circle_offset,
       "the footprint's two circles sit this far ahead of and behind the robot's centre, m");
     v("min_obstacle_dist", min_obstacle_dist, "minimum distance of each footprint circle's centre to obstacles, m");
