@@ -5,6 +5,8 @@
 #include <cmath>
 #include <optional>
 
+#include "sim/octants.hpp"
+
 namespace stepaside::sim {
 namespace {
 
@@ -185,17 +187,9 @@ std::vector<PersonSweep> sweeps_of(const LidarScene& scene) {
   return sweeps;
 }
 
-// Octant of a direction's ground-plane projection (by the signs of x and y and which is larger),
-// so that a beam only tests the people in its octant.
-int octant(const Eigen::Vector3d& d) {
-  return (d.y() < 0.0) << 2 | (d.x() < 0.0) << 1 | (std::abs(d.y()) > std::abs(d.x()));
-}
-
 // For each octant, the people a beam in it can reach. From anywhere on the sensor's path
 // (midpoint m, half length l), a person sweep (midpoint c, radius r, half motion h) lies in the
-// cone around c - m of half-angle asin((r + h + l) / |c - m|): its octants are those of angles
-// sampled across the cone less than an octant apart (plus both edges), widened a little so
-// that rounding at octant borders cannot drop anyone.
+// cone around c - m of half-angle asin((r + h + l) / |c - m|).
 std::array<std::vector<const PersonSweep*>, 8> people_by_octant(
     const std::vector<PersonSweep>& sweeps, const Eigen::Vector3d& sensor_t0,
     const Eigen::Vector3d& sensor_t1) {
@@ -206,17 +200,10 @@ std::array<std::vector<const PersonSweep*>, 8> people_by_octant(
     const Eigen::Vector2d to_person = sweep.center(0.5) - m;
     const double reach = sweep.radius + 0.5 * sweep.motion.norm() + l, distance = to_person.norm();
     std::array<bool, 8> in{};
-    if (distance <= reach) {
+    if (distance <= reach)
       in.fill(true);  // around the sensor: every direction
-    } else {
-      const double middle = std::atan2(to_person.y(), to_person.x());
-      const double half = std::asin(reach / distance) + 1e-6;
-      const int samples = 2 + static_cast<int>(2.0 * half / (M_PI / 8));
-      for (int i = 0; i <= samples; ++i) {
-        const double angle = middle - half + 2.0 * half * i / samples;
-        in[octant({std::cos(angle), std::sin(angle), 0.0})] = true;
-      }
-    }
+    else
+      in = octants_of_cone(std::atan2(to_person.y(), to_person.x()), std::asin(reach / distance));
     for (int o = 0; o < 8; ++o)
       if (in[o]) lists[o].push_back(&sweep);
   }
@@ -246,6 +233,7 @@ void Mid360::scan(const LidarScene& scene, const Pose3& T_world_lidar_t0,
   const double angular_sigma = config_.angular_noise_sigma_deg * kDegToRad;
   const std::vector<PersonSweep> sweeps = sweeps_of(scene);
   const auto people = people_by_octant(sweeps, T_world_lidar_t0.t, T_world_lidar_t1.t);
+  const ShapeCulling shapes = scene.world ? scene.world->cull(T_world_lidar_t0.t, T_world_lidar_t1.t) : ShapeCulling{};
 
   const std::uint64_t k_end = first_index_at(scene.t1, pps);
   const std::uint64_t k_first = std::max(next_index_, first_index_at(scene.t0, pps));
@@ -273,7 +261,7 @@ void Mid360::scan(const LidarScene& scene, const Pose3& T_world_lidar_t0,
     const Eigen::Vector3d dir = sensor.rotation() * dir_lidar;
 
     std::optional<RayHit> hit;
-    if (scene.world) hit = scene.world->cast(origin, dir, config_.range_max);
+    if (scene.world) hit = scene.world->cast(origin, dir, config_.range_max, shapes);
     double reach = hit ? hit->range : config_.range_max;
     for (const PersonSweep* sweep : people[octant(dir)]) {
       if (!ray_meets_cylinder(sweep->center(s), sweep->radius, 0.0, sweep->top, origin, dir, reach))

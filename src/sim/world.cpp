@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/octants.hpp"
+
 namespace stepaside::sim {
 namespace {
 
@@ -228,6 +230,64 @@ void StaticWorld::rasterise_footprint() {
 
 std::optional<RayHit> StaticWorld::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                                         double max_range) const {
+  return cast_shapes(origin, dir, max_range, nullptr, nullptr);
+}
+
+std::optional<RayHit> StaticWorld::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                        double max_range, const ShapeCulling& culling) const {
+  const int o = octant(dir);
+  return cast_shapes(origin, dir, max_range, &culling.boxes[o], &culling.cylinders[o]);
+}
+
+ShapeCulling StaticWorld::cull(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  // From anywhere within l of the segment's midpoint m, the directions toward a shape whose
+  // footprint lies d > l from m are within asin(l / d) of those from m, which span the angles of
+  // its corners (a box) or asin(r / |c - m|) around its centre (a cylinder).
+  ShapeCulling culling;
+  const Eigen::Vector2d m = 0.5 * (from + to).head<2>();
+  const double l = 0.5 * (to - from).head<2>().norm();
+  auto add = [](std::array<std::vector<std::uint32_t>, 8>& lists, std::size_t i, const std::array<bool, 8>& in) {
+    for (int o = 0; o < 8; ++o)
+      if (in[o]) lists[o].push_back(static_cast<std::uint32_t>(i));
+  };
+  std::array<bool, 8> all;
+  all.fill(true);
+  for (std::size_t i = 0; i < boxes_.size(); ++i) {
+    const Box& box = boxes_[i];
+    const Eigen::Vector2d u = box_axes_[i], v(-u.y(), u.x()), half = 0.5 * box.size.head<2>();
+    const Eigen::Vector2d to_center = box.center.head<2>() - m;
+    const Eigen::Vector2d local(-to_center.dot(u), -to_center.dot(v));  // m in the box frame
+    const double d = (local.cwiseAbs() - half).cwiseMax(0.0).norm();
+    if (d <= l) {
+      add(culling.boxes, i, all);
+      continue;
+    }
+    // The corners' angles about the direction to the centre: the footprint does not hold m, so
+    // they span less than pi around it.
+    const double middle = std::atan2(to_center.y(), to_center.x());
+    const Eigen::Vector2d w = to_center.normalized();
+    double lo = 0.0, hi = 0.0;
+    for (const double a : {-1.0, 1.0})
+      for (const double b : {-1.0, 1.0}) {
+        const Eigen::Vector2d corner = to_center + a * half.x() * u + b * half.y() * v;
+        const double angle = std::atan2(w.x() * corner.y() - w.y() * corner.x(), w.dot(corner));
+        lo = std::min(lo, angle);
+        hi = std::max(hi, angle);
+      }
+    add(culling.boxes, i, octants_of_cone(middle + 0.5 * (lo + hi), 0.5 * (hi - lo) + std::asin(l / d)));
+  }
+  for (std::size_t i = 0; i < cylinders_.size(); ++i) {
+    const Eigen::Vector2d to_center = cylinders_[i].center - m;
+    const double reach = cylinders_[i].radius + l, distance = to_center.norm();
+    add(culling.cylinders, i,
+        distance <= reach ? all : octants_of_cone(std::atan2(to_center.y(), to_center.x()), std::asin(reach / distance)));
+  }
+  return culling;
+}
+
+std::optional<RayHit> StaticWorld::cast_shapes(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                               double max_range, const std::vector<std::uint32_t>* boxes,
+                                               const std::vector<std::uint32_t>* cylinders) const {
   std::optional<RayHit> best;
   double reach = max_range;  // each test only looks nearer than the best hit so far
   auto take = [&](double range, const Eigen::Vector3d& normal, float reflectivity) {
@@ -249,10 +309,10 @@ std::optional<RayHit> StaticWorld::cast(const Eigen::Vector3d& origin, const Eig
   }
 
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  for (std::size_t i = 0; i < boxes_.size(); ++i) {
+  auto test_box = [&](std::size_t i) {
     // Slabs in the box frame (axes u, v, z); the box's half sizes bound them.
     const Box& box = boxes_[i];
-    if (!segment_near(box.center, 0.25 * box.size.squaredNorm(), origin, dir, reach)) continue;
+    if (!segment_near(box.center, 0.25 * box.size.squaredNorm(), origin, dir, reach)) return;
     const Eigen::Vector3d u(box_axes_[i].x(), box_axes_[i].y(), 0.0), v(-u.y(), u.x(), 0.0);
     const Eigen::Vector3d p = origin - box.center;
     Span span;
@@ -261,24 +321,29 @@ std::optional<RayHit> StaticWorld::cast(const Eigen::Vector3d& origin, const Eig
     clip_slab(p.z(), dir.z(), -0.5 * box.size.z(), 0.5 * box.size.z(), 2, span);
     if (const auto s = span.entry(reach))
       take(*s, *s > 0.0 ? face_normal(span.face, u, v, up) : Eigen::Vector3d(-dir), kBoxReflectivity);
-  }
-
-  for (const Cylinder& cyl : cylinders_) {
+  };
+  auto test_cylinder = [&](std::size_t i) {
+    const Cylinder& cyl = cylinders_[i];
     const Eigen::Vector3d middle(cyl.center.x(), cyl.center.y(), 0.5 * cyl.height);
     const double radius2 = cyl.radius * cyl.radius + 0.25 * cyl.height * cyl.height;
-    if (!segment_near(middle, radius2, origin, dir, reach)) continue;
+    if (!segment_near(middle, radius2, origin, dir, reach)) return;
     Span span;
     clip_slab(origin.z(), dir.z(), 0.0, cyl.height, 2, span);  // the caps
     clip_vertical_cylinder(origin, dir, cyl.center, cyl.radius, span);
     const auto s = span.entry(reach);
-    if (!s) continue;
+    if (!s) return;
     Eigen::Vector3d normal = -dir;
     if (*s > 0.0 && span.face == kSideFace)
       normal << ((origin + *s * dir).head<2>() - cyl.center) / cyl.radius, 0.0;
     else if (*s > 0.0)
       normal = span.face % 2 == 1 ? up : Eigen::Vector3d(-up);
     take(*s, normal, kCylinderReflectivity);
-  }
+  };
+  // In index order either way, so that culling changes no hit.
+  if (boxes) for (const std::uint32_t i : *boxes) test_box(i);
+  else for (std::size_t i = 0; i < boxes_.size(); ++i) test_box(i);
+  if (cylinders) for (const std::uint32_t i : *cylinders) test_cylinder(i);
+  else for (std::size_t i = 0; i < cylinders_.size(); ++i) test_cylinder(i);
 
   // The grid walk is the costly part: it only needs to go as far as the nearest hit so far.
   if (!map_.empty()) {

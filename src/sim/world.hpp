@@ -9,6 +9,7 @@
 // range 0, so the LiDAR's blind zone drops it.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -54,6 +55,13 @@ struct RayHit {
   float reflectivity = 0.5f;          ///< surface albedo in [0, 1]
 };
 
+/// The boxes and cylinders (indices into StaticWorld::boxes() and cylinders(), ascending) that
+/// a ray can meet, per octant of its direction (octant()), for rays that start anywhere on a
+/// segment of the sensor's path: a LiDAR sweep tests these instead of every shape.
+struct ShapeCulling {
+  std::array<std::vector<std::uint32_t>, 8> boxes, cylinders;
+};
+
 class StaticWorld {
  public:
   StaticWorld() = default;
@@ -66,6 +74,12 @@ class StaticWorld {
   /// (Range 0 if the origin is inside a solid.)
   std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                              double max_range) const;
+  /// The same, testing only the shapes `culling` lists for dir's octant: the same hit when
+  /// `culling` is cull() of a segment that holds `origin`.
+  std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range,
+                             const ShapeCulling& culling) const;
+  /// The shapes that rays starting anywhere between `from` and `to` can meet, by octant.
+  ShapeCulling cull(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
   /// True if a disc (in the ground plane) overlaps or touches a wall cell, a box or a cylinder
   /// (boxes count at any height: the footprint of everything static is an obstacle).
@@ -85,6 +99,10 @@ class StaticWorld {
   const std::vector<Cylinder>& cylinders() const { return cylinders_; }
 
  private:
+  /// cast() over the listed shapes (null: all of them).
+  std::optional<RayHit> cast_shapes(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range,
+                                    const std::vector<std::uint32_t>* boxes,
+                                    const std::vector<std::uint32_t>* cylinders) const;
   /// Nearest wall (extruded occupied cell) hit for s in [s_min, s_max].
   std::optional<RayHit> cast_walls(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                                    double s_min, double s_max) const;

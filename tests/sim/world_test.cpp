@@ -193,6 +193,45 @@ TEST(StaticWorld, GridTraversalMatchesBruteForceOnRandomMaps) {
   EXPECT_GT(hits, 1500);
 }
 
+TEST(StaticWorld, CullingBySegmentKeepsEveryHitOfRaysFromIt) {
+  // Many small shapes all around, long rotated boxes that reach past the segment, and rays from
+  // anywhere on a sensor path (a fast robot's 0.1 s): culling may only drop shapes a ray misses.
+  Rng rng(7);
+  std::vector<Box> boxes;
+  std::vector<Cylinder> cylinders;
+  for (int i = 0; i < 30; ++i) {
+    Box b;
+    b.center = {rng.uniform(-12.0, 12.0), rng.uniform(-12.0, 12.0), rng.uniform(0.2, 1.5)};
+    b.size = {rng.uniform(0.1, i % 5 == 0 ? 15.0 : 1.5), rng.uniform(0.1, 1.5), rng.uniform(0.3, 3.0)};
+    b.yaw = rng.uniform(-M_PI, M_PI);
+    boxes.push_back(b);
+    cylinders.push_back({{rng.uniform(-12.0, 12.0), rng.uniform(-12.0, 12.0)}, rng.uniform(0.05, 0.8),
+                         rng.uniform(0.3, 4.0)});
+  }
+  const StaticWorld world(OccupancyGrid{}, 2.0, boxes, cylinders);
+  int hits = 0, shapes_tested = 0;
+  for (int sweep = 0; sweep < 40; ++sweep) {
+    const Eigen::Vector3d from(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), 0.4);
+    const Eigen::Vector3d to = from + Eigen::Vector3d(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), 0.0);
+    const ShapeCulling culling = world.cull(from, to);
+    for (int o = 0; o < 8; ++o) shapes_tested += static_cast<int>(culling.boxes[o].size() + culling.cylinders[o].size());
+    for (int ray = 0; ray < 500; ++ray) {
+      const Eigen::Vector3d origin = from + rng.uniform() * (to - from);
+      const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), 0.3 * rng.normal()).normalized();
+      const auto all = world.cast(origin, dir, 40.0);
+      const auto culled = world.cast(origin, dir, 40.0, culling);
+      ASSERT_EQ(all.has_value(), culled.has_value()) << "sweep " << sweep << " ray " << ray;
+      if (!all) continue;
+      ASSERT_EQ(all->range, culled->range) << "sweep " << sweep << " ray " << ray;
+      ASSERT_EQ(all->reflectivity, culled->reflectivity);
+      if (std::abs(all->normal.z()) < 0.5) ++hits;  // on a side face: a shape, not the floor
+    }
+  }
+  EXPECT_GT(hits, 2000);  // many rays end on a shape
+  // And it does cull: an octant lists well under all 60 shapes on average.
+  EXPECT_LT(shapes_tested, 40 * 8 * 30);
+}
+
 TEST(StaticWorld, FootprintAndDistanceIncludeBoxesAndCylinders) {
   Box box;
   box.center = {2.0, 1.0, 0.4};
