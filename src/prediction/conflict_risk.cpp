@@ -46,11 +46,11 @@ double uncertain_distance(const Eigen::Vector2d& e, const Eigen::Matrix2d& covar
 ConflictRisk::ConflictRisk(const ConflictRiskConfig& c) : config_(c) {
   const auto non_negative = [](double x) { return std::isfinite(x) && x >= 0.0; };
   if (!non_negative(c.max_velocity_sigma) || !non_negative(c.safety_radius) || !non_negative(c.uncertainty_sigmas) ||
-      !non_negative(c.clear_uncertainty_sigmas) || !non_negative(c.rise_time) || !non_negative(c.clear_time) ||
-      !non_negative(c.clear_margin))
+      !non_negative(c.clear_uncertainty_sigmas) || !non_negative(c.uncertainty_horizon) ||
+      !non_negative(c.rise_time) || !non_negative(c.clear_time) || !non_negative(c.clear_margin))
     throw std::invalid_argument(
         "conflict risk: max_velocity_sigma, safety_radius, uncertainty_sigmas, clear_uncertainty_sigmas, "
-        "rise_time, clear_time and clear_margin must be finite and >= 0");
+        "uncertainty_horizon, rise_time, clear_time and clear_margin must be finite and >= 0");
 }
 
 bool ConflictRisk::risk() const {
@@ -97,9 +97,15 @@ std::optional<TrackConflict> ConflictRisk::assess(Time t_now, const Predictor& p
   c.min_distance = std::numeric_limits<double>::infinity();
   c.min_distance_with_uncertainty = std::numeric_limits<double>::infinity();
   c.min_distance_for_clearing = std::numeric_limits<double>::infinity();
+  // The rise takes the spread no further than uncertainty_horizon ahead; beyond, it stays at
+  // its value there (the last sample within it).
+  const Time spread_end = t0 + config_.uncertainty_horizon + 1e-9;
+  Eigen::Matrix2d spread_at_end = samples[0].covariance;
+  for (const PositionPrediction& p : samples)
+    if (p.t <= spread_end) spread_at_end = p.covariance;
   const auto consider = [&](Time t, const Eigen::Vector2d& e, const Eigen::Matrix2d& covariance) {
     c.min_distance = std::min(c.min_distance, e.norm());
-    const double du = uncertain_distance(e, covariance, config_.uncertainty_sigmas);
+    const double du = uncertain_distance(e, t <= spread_end ? covariance : spread_at_end, config_.uncertainty_sigmas);
     if (du < c.min_distance_with_uncertainty) {
       c.min_distance_with_uncertainty = du;
       c.time_of_closest_approach = t;

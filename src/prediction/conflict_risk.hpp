@@ -15,6 +15,9 @@
 // k-sigma ellipse, which the person crosses toward the robot with probability 1 - Phi(k). A
 // conflict is predicted at k = 1.645 (5%); clearing measures at the 95% ellipse's k = 2.447
 // (0.7%), so a flag, once up, comes down only when even that bound has left the safe zone.
+// The rise takes the spread of at most uncertainty_horizon ahead (the time the robot needs to
+// step aside): a deviation later than that the robot sees as it starts and answers then.
+// Clearing commits the robot to resuming, and takes the spread over the whole horizon.
 //
 // The risk flag of a track rises once the uncertain distance has stayed under the safety radius
 // for rise_time, and clears once the clearing's (at the 95% ellipse) has stayed over
@@ -57,6 +60,16 @@ struct ConflictRiskConfig {
   /// someone crossing its way, 1.2 s into avoiding, and yielded again (hall_crossing, 1 of 20
   /// runs with each perception).
   double clear_uncertainty_sigmas = 2.447;
+  /// The rise's spread grows only this far ahead, then stays: about the 1.5 s the robot needs
+  /// to step out of a person's way (its reaction margin). The robot decides again every frame,
+  /// so a person who starts to deviate later is seen doing it, with time left to act. Growing
+  /// over the whole 3 s, the spread put people walking by 2 m to the side, in the crowd at every
+  /// moment, in conflict (about 0.6 m of standard deviation toward the robot at 3 s), and the
+  /// robot, pressed to the shop fronts by a stream it could never join, waited out the run
+  /// (crowd_replay, 20 seeds: goals 12 -> 15 with truth perception, 9 -> 15 with full).
+  /// Clearing keeps the whole horizon's spread: with this cap for it too, the robot resumed on a
+  /// lane the way a crossing person was walking and yielded again (hall_crossing, bench seed 16).
+  double uncertainty_horizon = 1.5;
   /// Two LiDAR frames: one spurious prediction does not start an avoidance.
   double rise_time = 0.1;
   /// A second of predicted safety before the robot resumes its task.
@@ -74,6 +87,8 @@ struct ConflictRiskConfig {
       "(1.645: the one-sided 95% bound)");
     v("clear_uncertainty_sigmas", clear_uncertainty_sigmas,
       "standard deviations taken off the distance to count toward clearing (2.447: the 95% ellipse)");
+    v("uncertainty_horizon", uncertainty_horizon,
+      "the rise's prediction spread grows only this far ahead, then stays (clearing takes the whole horizon's), s");
     v("rise_time", rise_time, "how long a predicted conflict must persist before the risk flag rises, s");
     v("clear_time", clear_time, "how long the prediction must stay clear before the risk flag clears, s");
     v("clear_margin", clear_margin, "extra distance beyond safety_radius the prediction must keep to clear, m");
@@ -84,7 +99,8 @@ struct ConflictRiskConfig {
 struct TrackConflict {
   TrackId id = 0;
   double min_distance = 0.0;  ///< m, predicted mean to robot over [t, t + horizon] (only t if untrusted)
-  /// m, the same less uncertainty_sigmas standard deviations toward the robot (>= 0): the rise's test
+  /// m, the same less uncertainty_sigmas standard deviations toward the robot, of the spread at
+  /// most uncertainty_horizon ahead (>= 0): the rise's test
   double min_distance_with_uncertainty = 0.0;
   Time time_of_closest_approach = 0.0;         ///< s, absolute, of min_distance_with_uncertainty
   /// m, the same less clear_uncertainty_sigmas standard deviations: the clearing's test

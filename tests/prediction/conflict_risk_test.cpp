@@ -25,6 +25,24 @@ void walk(Predictor& predictor, const Eigen::Vector2d& start, const Eigen::Vecto
   for (double t = t0; t <= t1 + 1e-9; t += 0.1) predictor.update(kId, t, start + (t - t0) * velocity);
 }
 
+// Whether a person walking along +x at `speed` from x = -4 m, `side` m to the side of a robot
+// walking along +x at 0.8 m/s from the origin, raises the risk flag within 8 s.
+bool walker_beside_raises(const ConflictRiskConfig& config, double side, double speed) {
+  Predictor predictor;
+  ConflictRisk risk(config);
+  const std::vector<TrackId> ids = {kId};
+  bool any = false;
+  for (int k = 0; k <= 80; ++k) {
+    const double t = 0.1 * k;
+    predictor.update(kId, t, Eigen::Vector2d(-4.0 + speed * t, side));
+    std::vector<StampedPose> robot;
+    for (int i = 0; i <= 30; ++i)
+      robot.push_back({t + 0.1 * i, Pose3::from_pose2(Pose2(0.8 * (t + 0.1 * i), 0.0, 0.0))});
+    any = any || risk.update(t, predictor, ids, robot).risk;
+  }
+  return any;
+}
+
 TEST(ConflictRisk, HeadOnWalkerRaisesRiskAfterRiseTimeWithTheTimeOfClosestApproach) {
   Predictor predictor;
   // From 6 m ahead towards the idle robot at the origin at 1.2 m/s, observed for 1 s.
@@ -38,9 +56,9 @@ TEST(ConflictRisk, HeadOnWalkerRaisesRiskAfterRiseTimeWithTheTimeOfClosestApproa
   const TrackConflict& c = first.tracks[0];
   EXPECT_NEAR(c.current_distance, 4.8, 0.1);
   ASSERT_TRUE(c.horizon_trusted);
-  // In 3 s the mean comes to 1.2 m; with its 95% ellipse it reaches the robot.
+  // In 3 s the mean comes to 1.2 m; with the spread of 1.5 s ahead well within the safety radius.
   EXPECT_NEAR(c.min_distance, 1.2, 0.1);
-  EXPECT_LT(c.min_distance_with_uncertainty, 0.2);
+  EXPECT_LT(c.min_distance_with_uncertainty, c.min_distance - 0.3);
   EXPECT_LE(c.min_distance_for_clearing, c.min_distance_with_uncertainty) << "clearing asks more";
   EXPECT_TRUE(c.predicted_conflict);
   EXPECT_FALSE(c.in_safety_zone);
@@ -77,25 +95,23 @@ TEST(ConflictRisk, PersonWalkingPastOutsideTheSafetyRadiusRaisesNoRisk) {
 // the 3 s prediction's spread does. At the one-sided 95% bound toward the robot that is no
 // conflict; at the 95% ellipse's reach it was, and the robot stopped to yield.
 TEST(ConflictRisk, APersonOvertakingWellToTheSideOfAWalkingRobotRaisesNoRisk) {
-  const auto raised = [](const ConflictRiskConfig& config) {
-    Predictor predictor;
-    ConflictRisk risk(config);
-    const std::vector<TrackId> ids = {kId};
-    bool any = false;
-    for (int k = 0; k <= 80; ++k) {
-      const double t = 0.1 * k;
-      predictor.update(kId, t, Eigen::Vector2d(-4.0 + 1.4 * t, 2.4));
-      std::vector<StampedPose> robot;
-      for (int i = 0; i <= 30; ++i)
-        robot.push_back({t + 0.1 * i, Pose3::from_pose2(Pose2(0.8 * (t + 0.1 * i), 0.0, 0.0))});
-      any = any || risk.update(t, predictor, ids, robot).risk;
-    }
-    return any;
-  };
-  EXPECT_FALSE(raised({}));
-  ConflictRiskConfig ellipse;
+  EXPECT_FALSE(walker_beside_raises({}, 2.4, 1.4));
+  ConflictRiskConfig ellipse;  // as before 8afecaa, over the whole horizon
   ellipse.uncertainty_sigmas = ellipse.clear_uncertainty_sigmas;
-  EXPECT_TRUE(raised(ellipse)) << "the test no longer shows the false alarm";
+  ellipse.uncertainty_horizon = Predictor().config().horizon;
+  EXPECT_TRUE(walker_beside_raises(ellipse, 2.4, 1.4)) << "the test no longer shows the false alarm";
+}
+
+// The crowd's stream: the robot walks along +x at 0.8 m/s and people walking the same way at
+// 1.3 m/s pass 2 m to its side. Only the spread of their prediction brings them within the
+// safety radius, and only late in the horizon: with the spread growing over all 3 s it did
+// (about 0.6 m of standard deviation toward the robot there), and beside such a stream the
+// robot never moved. The spread of 1.5 s ahead raises nothing.
+TEST(ConflictRisk, AStreamPassingTwoMetresBesideAWalkingRobotRaisesNoRisk) {
+  EXPECT_FALSE(walker_beside_raises({}, 2.0, 1.3));
+  ConflictRiskConfig whole_horizon;
+  whole_horizon.uncertainty_horizon = Predictor().config().horizon;
+  EXPECT_TRUE(walker_beside_raises(whole_horizon, 2.0, 1.3)) << "the test no longer shows the stream's false alarm";
 }
 
 TEST(ConflictRisk, DoesNotFlipFlopWhenThePredictionWobblesAtTheThreshold) {
@@ -281,6 +297,9 @@ TEST(ConflictRisk, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
   config = {};
   config.clear_uncertainty_sigmas = -1.0;
+  EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
+  config = {};
+  config.uncertainty_horizon = -0.5;
   EXPECT_THROW(ConflictRisk{config}, std::invalid_argument);
 }
 
