@@ -240,9 +240,10 @@ std::optional<RayHit> StaticWorld::cast(const Eigen::Vector3d& origin, const Eig
 }
 
 ShapeCulling StaticWorld::cull(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
-  // From anywhere within l of the segment's midpoint m, the directions toward a shape whose
-  // footprint lies d > l from m are within asin(l / d) of those from m, which span the angles of
-  // its corners (a box) or asin(r / |c - m|) around its centre (a cylinder).
+  // A ray from a point within l of the segment's midpoint m is parallel to one from m shifted
+  // by at most l. Toward a box whose footprint lies d > l from m, that one points within
+  // asin(l / d) of the angles its corners span from m; toward a cylinder (radius r, axis c) it
+  // passes within r + l of c, within asin((r + l) / |c - m|) of the direction to c.
   ShapeCulling culling;
   const Eigen::Vector2d m = 0.5 * (from + to).head<2>();
   const double l = 0.5 * (to - from).head<2>().norm();
