@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/random.hpp"
+#include "planning/way_out.hpp"
 
 namespace stepaside::planning {
 
@@ -28,10 +31,13 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
     throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
       !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) || !non_negative(c.fallback_lane) ||
-      !(c.people_potential_saturation >= 0.0))
+      !non_negative(c.fallback_horizon) || !(c.people_potential_saturation >= 0.0))
     throw std::invalid_argument(
-        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance and fallback_lane "
-        "must be >= 0");
+        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance, fallback_lane "
+        "and fallback_horizon must be >= 0");
+  if (c.fallback_directions < 1) throw std::invalid_argument("avoidance point: fallback_directions must be >= 1");
+  if (!non_negative(c.fallback_speed) || c.fallback_speed == 0.0)
+    throw std::invalid_argument("avoidance point: fallback_speed must be > 0");
 }
 
 AvoidanceCandidate AvoidancePointSelector::score(const LocalCostmap& costmap, const PotentialField& field,
@@ -123,7 +129,8 @@ void AvoidancePointSelector::sample_tree(const LocalCostmap& costmap, const Pote
   }
 }
 
-void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const {
+void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const PotentialField& field,
+                                       const AvoidanceRequest& request, AvoidanceChoice& choice) const {
   const Eigen::Vector2d robot = request.robot;
   std::ostringstream why;
   why << "no feasible avoidance point (" << choice.rejected_infeasible << " samples infeasible, "
@@ -176,7 +183,8 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     return;
   }
   if (path.size() > 1) why << " (the way the robot came leads into someone's path)";
-  // Away from the people, nearest weighted most.
+  // Out of the people's way (way_out.hpp), the directions tried from straight away from where
+  // they stand, nearest weighted most: with nobody's motion near any way, that one.
   Eigen::Vector2d away = Eigen::Vector2d::Zero();
   for (const prediction::PredictedPerson& person : request.people) {
     if (!person.position.allFinite()) continue;
@@ -184,18 +192,47 @@ void AvoidancePointSelector::fall_back(const AvoidanceRequest& request, Avoidanc
     const double d = e.norm();
     if (d > 1e-6) away += e / (d * (1.0 + d));
   }
-  if (away.norm() > 1e-9) {
+  const double threshold = field.config().infeasible_threshold;
+  const DistanceField& walls = costmap.static_field();
+  // Statically passable: the walls' U_rep alone stays under the infeasible threshold along the
+  // way, or, from a start already over it, does not rise (PotentialField::path_feasible's rule).
+  const auto passable = [&](const Eigen::Vector2d& to) {
+    const double length = (to - robot).norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / (0.5 * walls.grid().resolution))));
+    double previous = field.repulsive_static(walls.distance(robot));
+    bool escaping = previous > threshold;
+    for (int i = 1; i <= steps; ++i) {
+      const double u = field.repulsive_static(walls.distance(robot + (double(i) / steps) * (to - robot)));
+      if (u > threshold && (!escaping || u > previous)) return false;
+      escaping = escaping && u > threshold;
+      previous = u;
+    }
+    return true;
+  };
+  WayOutOptions options;
+  options.distance = config_.fallback_distance;
+  options.directions = config_.fallback_directions;
+  options.speed = config_.fallback_speed;
+  options.horizon = config_.fallback_horizon;
+  options.enough = config_.safety_saturation;
+  options.w_hyst = config_.w_hyst;
+  const double first = away.norm() > 1e-9 ? std::atan2(away.y(), away.x()) : request.robot_yaw;
+  const std::optional<WayOut> out =
+      way_out(robot, std::isfinite(first) ? first : 0.0, request.people, passable, request.previous_point, options);
+  if (out) {
     choice.outcome = AvoidanceOutcome::kFallbackAwayFromPeople;
-    choice.point = robot + config_.fallback_distance * away.normalized();
+    choice.point = out->point;
     choice.path = {robot, choice.point};
-    why << ": retreating " << config_.fallback_distance << " m away from the people";
+    why << ": stepping " << config_.fallback_distance << " m out of the people's way (nearest predicted approach "
+        << out->closest_approach << " m)";
     choice.message = why.str();
     return;
   }
   choice.outcome = AvoidanceOutcome::kFallbackStay;
   choice.point = robot;
   choice.path = {robot};
-  why << ", no past path and nobody to move away from: staying";
+  why << (away.norm() > 1e-9 ? ", every way out of the people's way blocked: staying"
+                              : ", no past path and nobody to move away from: staying");
   choice.message = why.str();
 }
 
@@ -203,7 +240,7 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
                                                const AvoidanceRequest& request) const {
   AvoidanceChoice choice;
   if (!request.robot.allFinite()) {
-    fall_back(request, choice);
+    fall_back(costmap, field, request, choice);
     return choice;
   }
   // Staying: where the robot comes to rest if it brakes now. A walking robot cannot stay where
@@ -245,7 +282,7 @@ AvoidanceChoice AvoidancePointSelector::select(const LocalCostmap& costmap, cons
   const bool some_on_side = std::any_of(choice.candidates.begin(), choice.candidates.end(),
                                         [&](const AvoidanceCandidate& c) { return on_goal_side(c.position); });
   if (choice.candidates.empty()) {
-    fall_back(request, choice);
+    fall_back(costmap, field, request, choice);
     return choice;
   }
   // The best on x_g's side if there is one there, else the best of all.

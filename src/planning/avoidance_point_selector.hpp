@@ -38,8 +38,10 @@
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
 // fallback_distance along the way the robot came (its recent positions), unless that way leads
-// into the path of someone catching up from behind, or else straight away from the people, or,
-// with neither, stays where it is.
+// into the path of someone catching up from behind, or else out of the people's way: of
+// fallback_directions points fallback_distance away, the one whose straight walk there keeps
+// the robot farthest from everyone's predicted motion (fallback_horizon), or, with nobody around
+// or every way blocked by static obstacles, it stays where it is.
 //
 // Sampling is deterministic: every call draws from a fresh Rng seeded with `seed`.
 
@@ -69,6 +71,17 @@ struct AvoidancePointConfig {
   /// The people's part of U in Q is capped at this (see score()).
   double people_potential_saturation = 2.0;
   double fallback_distance = 1.0;   ///< m, how far a fallback retreats
+  /// The way out of the people's way is chosen among this many directions, evenly spaced. Away
+  /// from where the people stood, a robot that someone was catching up with fled ahead of them,
+  /// in their lane, and was reached (crowd_replay, full perception).
+  int fallback_directions = 16;
+  /// Each is walked at this speed (the pipeline's nominal_speed) and then held, and scored by
+  /// its closest approach to each person's constant-velocity prediction over fallback_horizon,
+  /// counted up to safety_saturation, less w_hyst per metre from the previous x*. The horizon is
+  /// the swept footprints' (LocalCostmap's sweep_time) that left nothing feasible: over a shorter
+  /// one, a way ahead of someone catching up looks clear because they arrive after it ends.
+  double fallback_speed = 0.8;      ///< m/s
+  double fallback_horizon = 5.0;    ///< s
   /// The way back counts as leading into the way of someone catching up from behind (coming
   /// closer, walking the way the robot faces) when its end lies nearer to them than the robot
   /// does and within this of the line they walk ahead of them: the Go1's 0.15 m half width
@@ -90,6 +103,11 @@ struct AvoidancePointConfig {
     v("people_potential_saturation", people_potential_saturation,
       "the people's repulsion U_rep counts in Q (equation 8) up to this value");
     v("fallback_distance", fallback_distance, "how far the fallback retreats when nothing is feasible, m");
+    v("fallback_directions", fallback_directions,
+      "directions tried for the way out of the people's way when nothing is feasible");
+    v("fallback_speed", fallback_speed, "speed at which each way out is walked when it is scored, m/s");
+    v("fallback_horizon", fallback_horizon,
+      "each way out is scored by its closest approach to the people's predictions over this time, s");
     v("fallback_lane", fallback_lane,
       "the way back is not taken when it ends nearer to someone catching up from behind and within this of their "
       "path ahead, m");
@@ -111,7 +129,7 @@ struct AvoidanceCandidate {
 enum class AvoidanceOutcome {
   kSelected,                  ///< the best feasible candidate
   kFallbackRetreatAlongPath,  ///< nothing feasible: back along the way the robot came
-  kFallbackAwayFromPeople,    ///< nothing feasible, no way back (or it leads to someone): away from the people
+  kFallbackAwayFromPeople,    ///< nothing feasible, no way back (or it leads to someone): out of the people's way
   kFallbackStay,              ///< nothing feasible, no past path, nobody around: stay
 };
 const char* to_string(AvoidanceOutcome outcome);
@@ -144,8 +162,8 @@ struct AvoidanceRequest {
 class AvoidancePointSelector {
  public:
   /// Throws std::invalid_argument for a config that cannot work (samples < 0, rrt_step <= 0,
-  /// sample_radius <= 0,
-  /// negative weights or distances).
+  /// sample_radius <= 0, fallback_directions < 1, fallback_speed <= 0, negative weights,
+  /// distances or times).
   explicit AvoidancePointSelector(const AvoidancePointConfig& config = {});
 
   /// Samples, scores and picks x* on `field` (computed on `costmap`). A robot position that is
@@ -163,7 +181,8 @@ class AvoidancePointSelector {
                      AvoidanceChoice& choice) const;
   void sample_tree(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
                    AvoidanceChoice& choice) const;
-  void fall_back(const AvoidanceRequest& request, AvoidanceChoice& choice) const;
+  void fall_back(const LocalCostmap& costmap, const PotentialField& field, const AvoidanceRequest& request,
+                 AvoidanceChoice& choice) const;
 
   AvoidancePointConfig config_;
 };

@@ -201,11 +201,12 @@ TEST(AvoidanceScene, ByTheCorridorWallTheRobotHoldsItsPlaceAsAPersonSwervesAway)
 }
 
 TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
-  // A 0.5 m closet: no cell is far enough from the walls for the Go1 (0.28 m).
+  // A 0.5 m wide slot along x: no cell is far enough from the walls for the Go1 (0.28 m), and
+  // the way out of the people's way can only run along it.
   Scene scene;
   scene.known = test::open_map(-10.0, -10.0, 10.0, 10.0, 0.05);
   test::fill(scene.known, -10.0, -10.0, 10.0, 10.0);
-  test::fill(scene.known, -0.25, -0.25, 0.25, 0.25, OccupancyGrid::kFree);
+  test::fill(scene.known, -5.0, -0.25, 5.0, 0.25, OccupancyGrid::kFree);
   scene.people = {{1, {2.0, 0.0}, {-1.0, 0.0}}};
   scene.came_from = {{-3.0, 0.0}, {-1.0, 0.0}, {-0.5, 0.0}};
   const AvoidanceChoice back = scene.run();
@@ -216,7 +217,8 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   EXPECT_NE(back.message.find("no feasible avoidance point"), std::string::npos) << back.message;
   EXPECT_NE(back.message.find("along the way the robot came"), std::string::npos) << back.message;
 
-  // Someone catching up from behind: the way back leads toward them, so it retreats away.
+  // Someone catching up from behind: the way back leads toward them, so it steps out of their
+  // way, which in the slot is ahead.
   scene.people = {{1, {-2.0, 0.0}, {1.3, 0.0}}};
   const AvoidanceChoice ahead = scene.run();
   EXPECT_EQ(ahead.outcome, AvoidanceOutcome::kFallbackAwayFromPeople) << ahead.message;
@@ -244,7 +246,7 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   const AvoidanceChoice away = scene.run();
   EXPECT_EQ(away.outcome, AvoidanceOutcome::kFallbackAwayFromPeople);
   EXPECT_NEAR(away.point.x(), -1.0, 1e-9);
-  EXPECT_NE(away.message.find("away from the people"), std::string::npos) << away.message;
+  EXPECT_NE(away.message.find("out of the people's way"), std::string::npos) << away.message;
 
   scene.people.clear();
   const AvoidanceChoice stay = scene.run();
