@@ -10,15 +10,21 @@
 namespace stepaside::pipeline {
 namespace {
 
-// A 20 x 10 m map at 0.1 m, free but for a wall along y = 1.35 (x from 0 to 20).
-DistanceField wall_at_y_1_35() {
+// A free 25 x 16 m map at 0.1 m, x from -5 to 20 and y from -8 to 8.
+OccupancyGrid free_map() {
   OccupancyGrid grid;
   grid.resolution = 0.1;
-  grid.origin = Eigen::Vector2d(-5.0, -5.0);
+  grid.origin = Eigen::Vector2d(-5.0, -8.0);
   grid.width = 250;
-  grid.height = 100;
+  grid.height = 160;
   grid.cells.assign(static_cast<std::size_t>(grid.width * grid.height), 0);
-  for (int col = 50; col < 250; ++col) grid.cells[static_cast<std::size_t>(63 * grid.width + col)] = 100;
+  return grid;
+}
+
+// Free but for a wall along y = 1.35 (x from 0 to 20).
+DistanceField wall_at_y_1_35() {
+  OccupancyGrid grid = free_map();
+  for (int col = 50; col < 250; ++col) grid.cells[static_cast<std::size_t>(93 * grid.width + col)] = 100;
   return DistanceField(grid);
 }
 
@@ -53,6 +59,23 @@ TEST(ResumeCourses, DetoursThatPassTooCloseToAStaticObstacleAreLeftOut) {
   short_check.detour_offsets = {1.0};
   short_check.detour_check_length = 0.5;
   EXPECT_EQ(detours({0.0, 0.0}, {1.0, 0.0}, {10.0, 0.0}, &field, short_check).size(), 1u);
+}
+
+// A lamp post 0.3 m beside the -3 m lane, 7.6 m along its route (3.6 m to the via point, 4 m
+// on): the side step is clear, the lane is not. Checked over only its first 4 m, the lane was
+// taken and the robot, threading between the posts and the lane, touched one (crowd_replay,
+// full perception, bench seed 23 with risk.clear_margin 0.15).
+TEST(ResumeCourses, ALaneThatRunsIntoAPostFurtherOnIsLeftOut) {
+  OccupancyGrid grid = free_map();
+  grid.cells[static_cast<std::size_t>(47 * grid.width + 110)] = 100;  // the cell at (6.05, -3.25)
+  const DistanceField field(grid);
+  ResumeCourseConfig config;
+  config.detour_offsets = {-3.0};
+  const Eigen::Vector2d goal(16.0, 0.0);
+  EXPECT_TRUE(detours({0.0, 0.0}, {1.0, 0.0}, goal, &field, config).empty());
+  ResumeCourseConfig side_step_only = config;
+  side_step_only.detour_check_length = 4.0;
+  EXPECT_EQ(detours({0.0, 0.0}, {1.0, 0.0}, goal, &field, side_step_only).size(), 1u);
 }
 
 TEST(ResumeCourses, ALaneRunsBesideTheCourseAndTapersBackToTheGoal) {
