@@ -42,9 +42,10 @@ struct ResumeCourseConfig {
   /// 0.36 m circumscribed radius and 0.1 m of margin.
   double static_clearance = 0.46;
   /// The side step and about 4 m of lane beyond it, past the edge of the 10 m local map (5 m
-  /// from the robot), beyond which nothing static is known and the check passes. Over 4 m, only
-  /// the side step, a lane laid through a line of lamp posts was taken, and the robot touched
-  /// one (crowd_replay, full perception, bench seed 23 with risk.clear_margin 0.15).
+  /// from the robot), beyond which nothing static is known and the check passes. Checked over
+  /// 4 m, which covers only the side step, a lane laid through a line of lamp posts was taken,
+  /// and the robot touched one (crowd_replay, full perception, bench seed 23 with
+  /// risk.clear_margin 0.15).
   double detour_check_length = 8.0;
   /// Among the clear detours the one with the largest clearance (least uncertain distance to
   /// anyone's prediction) is taken, but clearance beyond the clearing criterion by more than
