@@ -5,28 +5,27 @@
 #include <limits>
 #include <vector>
 
+#include "core/segment.hpp"
+
 namespace stepaside::planning {
-namespace {
-
-// min |a + b t| over t in [t0, t1].
-double closest_on_interval(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double t0, double t1) {
-  const double bb = b.squaredNorm();
-  const double t = bb > 0.0 ? std::clamp(-a.dot(b) / bb, t0, t1) : t0;
-  return (a + t * b).norm();
-}
-
-}  // namespace
 
 double closest_approach(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double speed,
                         std::span<const prediction::PredictedPerson> people, double horizon) {
   const double length = (to - from).norm();
-  const double arrive = std::min(length / speed, horizon);
+  const double walk_time = length / speed;
+  const double arrive = std::min(walk_time, horizon);
   const Eigen::Vector2d walk = length > 0.0 ? Eigen::Vector2d(speed * (to - from) / length) : Eigen::Vector2d::Zero();
   double nearest = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   for (const prediction::PredictedPerson& person : people) {
-    // Robot minus person: from - p + (walk - v) t while walking, to - p - v t once there.
-    nearest = std::min(nearest, closest_on_interval(from - person.position, walk - person.velocity, 0.0, arrive));
-    nearest = std::min(nearest, closest_on_interval(to - person.position, -person.velocity, arrive, horizon));
+    // Robot minus person is linear in t: from - p + (walk - v) t while walking, to - p - v t
+    // once there (if within the horizon); the nearest of each piece is that segment's distance
+    // from the origin.
+    const Eigen::Vector2d start = from - person.position;
+    const Eigen::Vector2d there = start + arrive * (walk - person.velocity);
+    nearest = std::min(nearest, distance_to_segment(zero, start, there));
+    if (walk_time < horizon)
+      nearest = std::min(nearest, distance_to_segment(zero, there, to - person.position - horizon * person.velocity));
   }
   return nearest;
 }

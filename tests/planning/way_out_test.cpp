@@ -31,6 +31,10 @@ TEST(ClosestApproach, IsExactWhileWalkingAndWhileStanding) {
   EXPECT_NEAR(closest_approach(origin, {1.0, 0.0}, 0.8, slow, 1.25), 1.0, 1e-12);
   EXPECT_NEAR(closest_approach(origin, {1.0, 0.0}, 0.8, slow, 3.0), 0.5, 1e-12);
   EXPECT_NEAR(closest_approach(origin, {1.0, 0.0}, 0.8, slow, 6.0), 0.0, 1e-12);
+  // A horizon that ends while the robot still walks: only the walk counts. Walking 1 m toward
+  // a person standing 2 m ahead, it is 1.2 m from them at 1 s.
+  const std::vector<PredictedPerson> standing = {{1, {2.0, 0.0}, {0.0, 0.0}}};
+  EXPECT_NEAR(closest_approach(origin, {1.0, 0.0}, 0.8, standing, 1.0), 1.2, 1e-12);
   EXPECT_EQ(closest_approach(origin, origin, 0.8, {}, 3.0), std::numeric_limits<double>::infinity());
 }
 
