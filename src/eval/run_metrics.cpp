@@ -143,9 +143,10 @@ nlohmann::json compute_metrics(const RunTraces& tr, const MetricsConfig& c) {
   if (have_cf && tr.counterfactual.front().people.size() != n_people)
     throw std::invalid_argument("metrics: the counterfactual run has other people than the run");
 
-  double min_clearance = kInf, personal = 0.0, social = 0.0;
+  double min_clearance = kInf, min_static_clearance = kInf, personal = 0.0, social = 0.0;
   for (std::size_t k = 0; k < tr.run.size(); ++k) {
     const TraceSample& s = tr.run[k];
+    min_static_clearance = std::min(min_static_clearance, s.static_clearance);
     double nearest = kInf;
     for (const PersonSample& p : s.people)
       if (p.present) nearest = std::min(nearest, p.clearance);
@@ -182,6 +183,7 @@ nlohmann::json compute_metrics(const RunTraces& tr, const MetricsConfig& c) {
 
   nlohmann::json m{{"collisions", tr.collisions},
                    {"min_clearance_m", number_or_null(min_clearance)},
+                   {"min_static_clearance_m", number_or_null(min_static_clearance)},
                    {"time_in_personal_space_s", personal},
                    {"time_in_social_space_s", social},
                    {"mean_extra_travel_time_s", extra_time.mean()},

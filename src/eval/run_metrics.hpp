@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -53,6 +54,8 @@ struct TraceSample {
   Time t = 0.0;
   Pose2 robot;
   std::vector<PersonSample> people;  ///< the same people in the same order in every sample
+  /// Footprint-to-wall gap, m (+inf without a map or a robot).
+  double static_clearance = std::numeric_limits<double>::infinity();
 };
 
 struct PersonOutcome {

@@ -63,8 +63,9 @@ nlohmann::json recording_meta(const sim::Scenario& sc, const sim::Simulator& sim
                    {"accel_range", sc.imu.accel_range}}}};
 }
 
-TraceSample trace_sample(const sim::GroundTruth& truth, const std::vector<double>& clearances) {
-  TraceSample s{truth.t, truth.base, {}};
+TraceSample trace_sample(const sim::GroundTruth& truth, const std::vector<double>& clearances,
+                         double static_clearance) {
+  TraceSample s{truth.t, truth.base, {}, static_clearance};
   s.people.reserve(truth.people.size());
   for (std::size_t i = 0; i < truth.people.size(); ++i) {
     const sim::PersonState& p = truth.people[i];
@@ -101,10 +102,10 @@ pipeline::StageTimings stage_percentile(const std::vector<pipeline::CycleDiagnos
 Counterfactual run_counterfactual(const sim::Scenario& sc) {
   sim::Simulator sim(sc, {.robot_present = false, .sensors = false});
   Counterfactual cf;
-  cf.trace.push_back(trace_sample(sim.truth(), {}));
+  cf.trace.push_back(trace_sample(sim.truth(), {}, sim.static_clearance()));
   while (!sim.done()) {
     sim.advance({});
-    cf.trace.push_back(trace_sample(sim.truth(), {}));
+    cf.trace.push_back(trace_sample(sim.truth(), {}, sim.static_clearance()));
   }
   cf.final_states = sim.truth().people;
   return cf;
@@ -126,7 +127,7 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
   if (options.report) report.add(start, sim.person_clearances());
   RunTraces traces;
   traces.task = sc.robot.task;
-  traces.run.push_back(trace_sample(start.truth, sim.person_clearances()));
+  traces.run.push_back(trace_sample(start.truth, sim.person_clearances(), sim.static_clearance()));
   Command cmd;
   while (!sim.done()) {
     const sim::SensorData& data = sim.advance(cmd);
@@ -134,7 +135,7 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
     const auto* pipeline_controller = dynamic_cast<const PipelineController*>(controller.get());
     const pipeline::Pipeline* pipe = pipeline_controller ? &pipeline_controller->pipeline() : nullptr;
     if (options.report) report.add(data, sim.person_clearances(), pipe);
-    traces.run.push_back(trace_sample(data.truth, sim.person_clearances()));
+    traces.run.push_back(trace_sample(data.truth, sim.person_clearances(), sim.static_clearance()));
     if (options.on_period) options.on_period(sim, data, pipe);
     if (recorder) {
       for (const auto& f : data.lidar_frames) recorder->write(f);

@@ -135,6 +135,10 @@ double Simulator::static_clearance(const Pose2& base) const {
   return best;
 }
 
+double Simulator::static_clearance() const {
+  return base_ ? static_clearance(base_->planar_pose()) : std::numeric_limits<double>::infinity();
+}
+
 std::vector<double> Simulator::person_clearances() const {
   std::vector<double> out(crowd_.people().size(), std::numeric_limits<double>::infinity());
   if (!base_) return out;

@@ -54,6 +54,9 @@ class Simulator {
   double min_person_clearance() const { return min_clearance_; }
   /// Footprint-to-person gap now, per person in truth().people order (+inf if absent).
   std::vector<double> person_clearances() const;
+  /// Gap between the robot's footprint and the map's walls now, m (+inf without a map or a
+  /// robot; negative in contact).
+  double static_clearance() const;
 
   /// T_base_lidar and T_base_imu, the extrinsics a controller needs.
   Pose3 T_base_lidar() const { return lidar_ ? lidar_->T_base_lidar() : Pose3(); }

@@ -111,6 +111,19 @@ TEST(RunMetrics, NavigationTaskAndBehaviour) {
   EXPECT_EQ(m["avoidance_episodes"], 1);
   EXPECT_DOUBLE_EQ(m["reaction_margin_s"].get<double>(), 2.2);
   EXPECT_TRUE(m["min_clearance_m"].is_null());  // nobody there
+  EXPECT_TRUE(m["min_static_clearance_m"].is_null());  // no walls
+}
+
+TEST(RunMetrics, TheClosestTheRobotCameToAWall) {
+  // Walking along a wall, 0.3 m from it and 0.04 m at the closest.
+  RunTraces tr;
+  for (int k = 0; k <= 20; ++k) {
+    TraceSample s{0.1 * k, Pose2(0.1 * k, 0.0, 0.0), {}};
+    s.static_clearance = 0.3 - 0.26 * std::exp(-std::pow(k - 12, 2));
+    tr.run.push_back(s);
+  }
+  tr.task = Task::go_to(Pose2(2.0, 0.0, 0.0));
+  EXPECT_NEAR(compute_metrics(tr)["min_static_clearance_m"].get<double>(), 0.04, 1e-12);
 }
 
 TEST(RunMetrics, FailedReturnHome) {
