@@ -4,6 +4,7 @@
 // outer x 5 inner iterations. Each iteration is one cycle of a closed loop (the command
 // integrated for 0.1 s); when the robot is within 4 m of the goal robot and people start again,
 // outside the timing. Target: <= 5 ms median, <= 15 ms at the 99th percentile, on one core.
+// The footprint's circles (default 4) against TEB's two_circles (2), the baseline, in the same run.
 
 #include <benchmark/benchmark.h>
 
@@ -70,6 +71,7 @@ void BM_TebCycle(benchmark::State& state) {
   const DistanceField field(map);
   TebConfig config;
   config.kinematics = state.range(0) == 0 ? "omnidirectional" : "differential";
+  config.footprint_circles = static_cast<int>(state.range(2));
   Rng rng(7);
   TimedElasticBand teb(config);
   const int count = static_cast<int>(state.range(1));
@@ -126,10 +128,11 @@ void BM_TebCycle(benchmark::State& state) {
   state.counters["speed_mps"] = travelled / (kPeriod * static_cast<double>(cycle_ms.size()));
 }
 BENCHMARK(BM_TebCycle)
-    ->ArgNames({"differential", "people"})
-    ->Args({0, 10})  // the target: the relaxed model among 10 people
-    ->Args({1, 10})
-    ->Args({0, 0})
+    ->ArgNames({"differential", "people", "circles"})
+    ->Args({0, 10, 4})  // the target: the relaxed model among 10 people
+    ->Args({0, 10, 2})  // the baseline: TEB's two circles
+    ->Args({1, 10, 4})
+    ->Args({0, 0, 4})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0);
 

@@ -25,7 +25,8 @@ struct Rollout {
 // the robot stands there from then on (in a corridor, the escape sideways ends at the wall).
 // Only a first step that does so rules the velocity out. `static_floor`: the least footprint
 // distance to static obstacles a step may keep.
-Rollout roll_out(const EscapeRequest& request, const TebConfig& c, double static_floor, const Command& target) {
+Rollout roll_out(const EscapeRequest& request, const TebConfig& c, const teb::Footprint& footprint, double static_floor,
+                 const Command& target) {
   Rollout r;
   const double h = c.control_period;
   const int steps = std::max(1, static_cast<int>(std::ceil(c.escape_horizon / h - 1e-9)));
@@ -38,7 +39,7 @@ Rollout roll_out(const EscapeRequest& request, const TebConfig& c, double static
     const double cy = std::cos(pose.z()), sy = std::sin(pose.z());
     const Eigen::Vector3d next =
         pose + Eigen::Vector3d((cy * v.vx - sy * v.vy) * h, (sy * v.vx + cy * v.vy) * h, v.wz * h);
-    if (request.field && teb::footprint_distance(*request.field, next, c.footprint_circle_offset) < static_floor) {
+    if (request.field && teb::footprint_distance(*request.field, next, footprint) < static_floor) {
       if (k == 1) {
         r.valid = false;
         return r;
@@ -59,14 +60,15 @@ Rollout roll_out(const EscapeRequest& request, const TebConfig& c, double static
 
 Escape escape_velocity(const EscapeRequest& request, const TebConfig& c, teb::Kinematics model) {
   Escape out;
+  const teb::Footprint footprint = teb::Footprint::covering(c.footprint_length, c.footprint_width, c.footprint_circles);
   // Already closer to a wall than feasibility_min_obstacle_dist: any step that comes no closer.
   const double start_static =
       request.field ? teb::footprint_distance(*request.field, Eigen::Vector3d(request.start.x(), request.start.y(),
                                                                               request.start.yaw),
-                                              c.footprint_circle_offset)
+                                              footprint)
                     : kInf;
   const double static_floor = std::min(c.feasibility_min_obstacle_dist, start_static - 1e-3);
-  const Rollout braking = roll_out(request, c, static_floor, Command{});
+  const Rollout braking = roll_out(request, c, footprint, static_floor, Command{});
   out.command = braking.first;
   out.clearance = out.braking_clearance = braking.clearance;
   if (c.escape_horizon <= 0.0 || !(braking.clearance < c.min_person_dist)) return out;
@@ -88,7 +90,7 @@ Escape escape_velocity(const EscapeRequest& request, const TebConfig& c, teb::Ki
                                          std::pow(sa / std::max(vy_limit, 1e-9), 2));
     for (const double fraction : {0.5, 1.0}) {
       const Command target{fraction * limit * ca, omni ? fraction * limit * sa : 0.0, 0.0};
-      const Rollout r = roll_out(request, c, static_floor, target);
+      const Rollout r = roll_out(request, c, footprint, static_floor, target);
       if (r.valid && score(r) > score(best) + 1e-6) best = r;
     }
   }

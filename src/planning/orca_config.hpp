@@ -13,7 +13,7 @@ struct OrcaConfig {
   /// tau for static obstacles (CrowdNav 5 s).
   double time_horizon_obstacles = 5.0;
   /// The robot as a disc: the Go1's circumscribed radius (ORCA needs one disc; the TEB covers the
-  /// trunk with two smaller circles, TebConfig footprint_circle_offset).
+  /// trunk with a row of smaller circles, TebConfig footprint_circles).
   double robot_radius = 0.36;
   /// A person as a disc (CrowdNav's human radius, LocalCostmapConfig person_radius).
   double person_radius = 0.3;

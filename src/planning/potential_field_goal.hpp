@@ -67,7 +67,7 @@ struct AvoidanceGoalConfig {
   /// the robot backed down the corridor ahead of them instead.
   double path_horizon = 5.0;
   /// The goal must lie where the static obstacles' U_rep is at most this, out of the steep band
-  /// in front of a wall (it rises to the infeasible threshold within 0.06 m there): a goal in
+  /// in front of a wall (it rises to the infeasible threshold within 0.015 m there): a goal in
   /// that band would pull the avoidance point to a place that equation 8 then scores badly.
   double max_potential = 5.0;
   /// Control cycles in a row that the previous goal's side must be out of reach before the

@@ -45,7 +45,10 @@ teb::Kinematics kinematics_of(const std::string& name) {
                               "' is neither \"omnidirectional\" nor \"differential\"");
 }
 
-TebBand::TebBand(const TebConfig& config, teb::Kinematics model) : config_(config), model_(model) {
+TebBand::TebBand(const TebConfig& config, teb::Kinematics model)
+    : config_(config),
+      model_(model),
+      footprint_(teb::Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles)) {
   const TebConfig& c = config_;
   const bool omni = model_ == teb::Kinematics::kOmnidirectional;
   // The differential model has no vy: its bound would only fight the non-holonomic term.
@@ -275,7 +278,7 @@ bool TebBand::solve(const Command& velocity, const TebScene& scene, double obsta
   if (scene.field) {
     for (int i = 1; i + 1 < n; ++i) {
       problem.AddResidualBlock(
-          new teb::ObstacleTerm(*scene.field, c.footprint_circle_offset, c.min_obstacle_dist + c.penalty_epsilon,
+          new teb::ObstacleTerm(*scene.field, footprint_, c.min_obstacle_dist + c.penalty_epsilon,
                                 c.inflation_dist,
                                 teb::scale(c.weight_obstacle * obstacle_multiplier),
                                 teb::scale(c.weight_inflation * obstacle_multiplier)),

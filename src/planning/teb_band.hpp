@@ -16,6 +16,7 @@
 #include "core/pose.hpp"
 #include "core/time.hpp"
 #include "planning/teb_config.hpp"
+#include "planning/teb_obstacle_term.hpp"
 #include "planning/teb_people.hpp"
 #include "planning/teb_terms.hpp"
 
@@ -77,6 +78,7 @@ class TebBand {
 
   TebConfig config_;
   teb::Kinematics model_;
+  teb::Footprint footprint_;
   teb::Limits velocity_limits_, acceleration_limits_;
   std::vector<std::array<double, 3>> poses_;  ///< x, y, theta: Ceres parameter blocks
   std::vector<double> dts_;

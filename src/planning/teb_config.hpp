@@ -63,18 +63,23 @@ struct TebConfig {
   /// higher one, and the band brakes from it: the base has not come down to the command yet.
   bool start_from_command = true;
 
-  // Static obstacles, with the robot as two circles on its body axis (teb_obstacle_term.hpp):
-  // centres at +-footprint_circle_offset, each kept min_obstacle_dist from obstacles. For the
-  // Go1's 0.65 x 0.30 m trunk, offset a quarter of its length and the circles' radius
-  // sqrt(0.1625^2 + 0.15^2) = 0.22 m, plus half a 0.05 m map cell (the field measures to cell
-  // centres) and 1.5 cm. TEB's point robot keeps 0.5 m.
-  double footprint_circle_offset = 0.1625;  ///< m
-  double min_obstacle_dist = 0.26;
+  // Static obstacles, with the robot as a row of circles on its body axis (teb_obstacle_term.hpp),
+  // each distance from the circles' surface (TEB). The Go1's 0.65 x 0.30 m trunk in four circles
+  // of radius 0.17 m, which stick out 0.02 m beyond its sides. With TEB's two (0.22 m, 0.07 m
+  // beyond the sides) the band, held min_obstacle_dist + penalty_epsilon from a wall, kept the
+  // robot's side 0.16 m from it, and in the 2.2 m corridor that came off the passing person's
+  // clearance (docs/planning.md).
+  double footprint_length = 0.65;  ///< m
+  double footprint_width = 0.30;   ///< m
+  int footprint_circles = 4;
+  /// Half a 0.05 m map cell (the field measures to cell centres) and 1.5 cm; the band keeps
+  /// penalty_epsilon more.
+  double min_obstacle_dist = 0.04;
   /// TEB 0.6 m for its point robot. Here 0.04 m beyond min_obstacle_dist: in the 2.2 m corridor
   /// a wider band held the robot 0.1 m further from the wall than the avoidance point, and that
   /// 0.1 m came off the passing person's clearance (corridor_single, bench seeds 1-4: min
-  /// clearance 0.41-0.51 m with 0.4, 0.44-0.56 m with 0.3; no wall contact in the suite).
-  double inflation_dist = 0.3;
+  /// clearance 0.41-0.51 m with 0.18 m here, 0.44-0.56 m with 0.08 m; no wall contact in the suite).
+  double inflation_dist = 0.08;
 
   // People (TEB's dynamic obstacles, at each pose's own time stamp along the band).
   /// Robot centre to person centre: the Go1's 0.36 m plus a 0.25 m body and 0.09 m of margin.
@@ -147,8 +152,11 @@ struct TebConfig {
   double selection_obst_cost_scale = 100.0;
   /// The first poses checked against the costmap before a band is used (TEB).
   int feasibility_check_no_poses = 5;
-  /// A checked pose's footprint circles must be this far from static obstacles (their radius).
-  double feasibility_min_obstacle_dist = 0.22;
+  /// A checked pose's footprint circles must be this far from static obstacles, or, for a robot
+  /// that already stands closer, come no closer than it is. 0.22 m from the circles' centres, as
+  /// TEB's two circles' radius was: the four stick out 0.02 m beyond the trunk's sides, and with
+  /// 0.05 m more its sides stay clear of a wall whose cell centre lies half a cell inside it.
+  double feasibility_min_obstacle_dist = 0.05;
   /// ... and this far from each predicted person (robot radius plus a person's body).
   double feasibility_min_person_dist = 0.6;
   /// With no feasible band and someone predicted to come within min_person_dist, constant
@@ -185,10 +193,11 @@ struct TebConfig {
     v("start_from_command", start_from_command,
       "while the base speeds up toward the last command, the band starts at it (the base lags it) instead of at the "
       "measured velocity");
-    v("footprint_circle_offset", footprint_circle_offset,
-      "the footprint's two circles sit this far ahead of and behind the robot's centre, m");
-    v("min_obstacle_dist", min_obstacle_dist, "minimum distance of each footprint circle's centre to obstacles, m");
-    v("inflation_dist", inflation_dist, "distance of a footprint circle's centre below which obstacles cost a little, m");
+    v("footprint_length", footprint_length, "length of the rectangle the footprint circles cover, m");
+    v("footprint_width", footprint_width, "width of the rectangle the footprint circles cover, m");
+    v("footprint_circles", footprint_circles, "equal circles along the body axis that cover the footprint");
+    v("min_obstacle_dist", min_obstacle_dist, "minimum distance of the footprint circles to obstacles, m");
+    v("inflation_dist", inflation_dist, "distance of the footprint circles below which obstacles cost a little, m");
     v("min_person_dist", min_person_dist, "minimum robot-person centre distance along the band, m");
     v("person_inflation_dist", person_inflation_dist, "distance below which people cost a little, m");
     v("person_uncertainty_sigmas", person_uncertainty_sigmas, "standard deviations a prediction widens a person");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace stepaside::planning::teb {
 
@@ -35,35 +36,61 @@ FieldSample sample_field(const DistanceField& field, const Eigen::Vector2d& p) {
   return s;
 }
 
-std::array<Eigen::Vector2d, 2> footprint_circles(const Eigen::Vector3d& pose, double offset) {
-  const Eigen::Vector2d axis = offset * Eigen::Vector2d(std::cos(pose.z()), std::sin(pose.z()));
-  return {Eigen::Vector2d(pose.head<2>() + axis), Eigen::Vector2d(pose.head<2>() - axis)};
+Footprint Footprint::covering(double length, double width, int n) {
+  if (!(length > 0.0) || !(width > 0.0) || !std::isfinite(length) || !std::isfinite(width) || n < 1)
+    throw std::invalid_argument("footprint: length and width must be finite and > 0, and there must be a circle");
+  Footprint f;
+  const double slice = length / n;
+  for (int k = 0; k < n; ++k) f.offsets.push_back(-0.5 * length + (k + 0.5) * slice);
+  // Each circle reaches the corners of its slice.
+  f.radius = std::hypot(0.5 * slice, 0.5 * width);
+  return f;
 }
 
-double footprint_distance(const DistanceField& field, const Eigen::Vector3d& pose, double offset) {
-  const auto circles = footprint_circles(pose, offset);
-  return std::min(sample_field(field, circles[0]).distance, sample_field(field, circles[1]).distance);
+double Footprint::reach() const {
+  double r = 0.0;
+  for (double o : offsets) r = std::max(r, std::abs(o));
+  return r;
 }
 
-ObstacleTerm::ObstacleTerm(const DistanceField& field, double offset, double min_dist, double inflation_dist,
-                           double scale_min, double scale_inflation)
-    : field_(field), offset_(offset), min_dist_(min_dist), inflation_dist_(inflation_dist), scale_min_(scale_min),
-      scale_inflation_(scale_inflation) {}
+std::vector<Eigen::Vector2d> Footprint::centres(const Eigen::Vector3d& pose) const {
+  const Eigen::Vector2d axis(std::cos(pose.z()), std::sin(pose.z()));
+  std::vector<Eigen::Vector2d> c;
+  c.reserve(offsets.size());
+  for (double o : offsets) c.emplace_back(pose.head<2>() + o * axis);
+  return c;
+}
+
+double footprint_distance(const DistanceField& field, const Eigen::Vector3d& pose, const Footprint& footprint) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& c : footprint.centres(pose)) d = std::min(d, sample_field(field, c).distance);
+  return d - footprint.radius;
+}
+
+ObstacleTerm::ObstacleTerm(const DistanceField& field, const Footprint& footprint, double min_dist,
+                           double inflation_dist, double scale_min, double scale_inflation)
+    : field_(field), footprint_(footprint), min_dist_(min_dist), inflation_dist_(inflation_dist),
+      scale_min_(scale_min), scale_inflation_(scale_inflation) {
+  set_num_residuals(2 * static_cast<int>(footprint.offsets.size()));
+  mutable_parameter_block_sizes()->push_back(3);
+}
 
 bool ObstacleTerm::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Eigen::Vector3d pose(parameters[0][0], parameters[0][1], parameters[0][2]);
-  const auto circles = footprint_circles(pose, offset_);
-  // d (centre_k) / d theta = +-offset (-sin theta, cos theta).
-  const Eigen::Vector2d axis_rate = offset_ * Eigen::Vector2d(-std::sin(pose.z()), std::cos(pose.z()));
-  if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + 12, 0.0);  // row-major 4 x 3
-  for (int k = 0; k < 2; ++k) {
-    const FieldSample s = sample_field(field_, circles[static_cast<size_t>(k)]);
-    const double sign = k == 0 ? 1.0 : -1.0;
-    const bool near_min = s.distance < min_dist_, near_inflation = s.distance < inflation_dist_;  // false on +inf
-    residuals[2 * k] = near_min ? scale_min_ * (min_dist_ - s.distance) : 0.0;
-    residuals[2 * k + 1] = near_inflation ? scale_inflation_ * (inflation_dist_ - s.distance) : 0.0;
+  const Eigen::Vector2d axis(std::cos(pose.z()), std::sin(pose.z()));
+  // d (centre_k) / d theta = offset_k (-sin theta, cos theta).
+  const Eigen::Vector2d axis_rate(-axis.y(), axis.x());
+  const int n = static_cast<int>(footprint_.offsets.size());
+  if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + 6 * n, 0.0);  // row-major 2n x 3
+  for (int k = 0; k < n; ++k) {
+    const double offset = footprint_.offsets[static_cast<size_t>(k)];
+    const FieldSample s = sample_field(field_, pose.head<2>() + offset * axis);
+    const double d = s.distance - footprint_.radius;
+    const bool near_min = d < min_dist_, near_inflation = d < inflation_dist_;  // false on +inf
+    residuals[2 * k] = near_min ? scale_min_ * (min_dist_ - d) : 0.0;
+    residuals[2 * k + 1] = near_inflation ? scale_inflation_ * (inflation_dist_ - d) : 0.0;
     if (!(jacobians && jacobians[0])) continue;
-    const double d_theta = sign * s.gradient.dot(axis_rate);
+    const double d_theta = offset * s.gradient.dot(axis_rate);
     double* row = jacobians[0] + 6 * k;
     if (near_min) {
       row[0] = -scale_min_ * s.gradient.x();

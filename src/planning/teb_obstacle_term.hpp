@@ -5,16 +5,18 @@
 // interpolant, so a Levenberg-Marquardt step predicts what the next evaluation sees (a finite
 // difference across a cell edge does not, and stalls the band beside an obstacle).
 //
-// The robot is two circles on its body axis (teb_local_planner's "two_circles" footprint), at
-// +-offset from the pose: for the Go1's 0.65 m x 0.30 m trunk, offset 0.1625 m and radius 0.22 m
-// cover the rectangle. A single circle round the whole trunk (radius 0.36 m) would keep the
-// robot's centre 0.4 m from a wall, twice its half width, and in a 2.2 m corridor leave the
+// The robot is a row of equal circles on its body axis (teb_local_planner's "two_circles"
+// footprint generalised to n): n circles, each covering a 1/n slice of the trunk's length and
+// its whole width. For the Go1's 0.65 m x 0.30 m trunk, two circles have radius 0.22 m and stick
+// out 0.07 m beyond its sides; four have 0.17 m and stick out 0.02 m. Every distance is from the
+// circles' surface, as in TEB. A single circle round the whole trunk (radius 0.36 m) would keep
+// the robot's centre 0.4 m from a wall, twice its half width, and in a 2.2 m corridor leave the
 // person barely more room than a robot in the middle would.
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
-#include <array>
+#include <vector>
 
 #include "core/occupancy_grid.hpp"
 
@@ -30,25 +32,39 @@ struct FieldSample {
 /// whose gradient points outward. Agrees with DistanceField::distance().
 FieldSample sample_field(const DistanceField& field, const Eigen::Vector2d& p);
 
-/// The two circle centres of a pose (x, y, theta): p +- offset (cos theta, sin theta).
-std::array<Eigen::Vector2d, 2> footprint_circles(const Eigen::Vector3d& pose, double offset);
+/// The footprint's circles in the body frame: centres at `offsets` along the x axis, all of one
+/// radius.
+struct Footprint {
+  std::vector<double> offsets;  ///< m, ahead of the robot's centre (negative: behind)
+  double radius = 0.0;          ///< m
 
-/// The smaller of the two circle centres' distances to the nearest obstacle (+inf without one).
-double footprint_distance(const DistanceField& field, const Eigen::Vector3d& pose, double offset);
+  /// n circles covering a length x width rectangle centred on the robot. Throws
+  /// std::invalid_argument unless length, width > 0 and n >= 1.
+  static Footprint covering(double length, double width, int n);
+  /// The farthest circle centre from the robot's centre, m.
+  double reach() const;
+  /// The circle centres of a pose (x, y, theta) in the map frame.
+  std::vector<Eigen::Vector2d> centres(const Eigen::Vector3d& pose) const;
+};
+
+/// The smallest distance from the footprint's circles (their surface) to the nearest obstacle at
+/// a pose (+inf without one; negative when a circle overlaps an obstacle cell centre).
+double footprint_distance(const DistanceField& field, const Eigen::Vector3d& pose, const Footprint& footprint);
 
 /// Residuals (scale_min (min_dist - d_k)_+, scale_inflation (inflation_dist - d_k)_+) for each
-/// circle k of one pose (x, y, theta), d_k its centre's distance to the nearest obstacle: TEB's
-/// two hinges per circle.
-class ObstacleTerm final : public ceres::SizedCostFunction<4, 3> {
+/// circle k of one pose (x, y, theta), d_k the distance from its surface to the nearest obstacle:
+/// TEB's two hinges per circle, 2 n residuals.
+class ObstacleTerm final : public ceres::CostFunction {
  public:
-  ObstacleTerm(const DistanceField& field, double offset, double min_dist, double inflation_dist, double scale_min,
-               double scale_inflation);
+  ObstacleTerm(const DistanceField& field, const Footprint& footprint, double min_dist, double inflation_dist,
+               double scale_min, double scale_inflation);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   const DistanceField& field_;
-  double offset_, min_dist_, inflation_dist_, scale_min_, scale_inflation_;
+  const Footprint& footprint_;
+  double min_dist_, inflation_dist_, scale_min_, scale_inflation_;
 };
 
 }  // namespace stepaside::planning::teb

@@ -25,6 +25,10 @@ const TebConfig& validated(const TebConfig& c) {
   if (c.escape_directions < 1 || c.escape_directions > 360)
     throw std::invalid_argument("TebConfig.escape_directions: must be within [1, 360]");
   if (!(c.control_period > 0.0)) throw std::invalid_argument("TebConfig.control_period: must be positive");
+  if (!(c.footprint_length > 0.0 && c.footprint_length < 10.0 && c.footprint_width > 0.0 && c.footprint_width < 10.0))
+    throw std::invalid_argument("TebConfig.footprint_length, footprint_width: must be within (0, 10) m");
+  if (c.footprint_circles < 1 || c.footprint_circles > 16)
+    throw std::invalid_argument("TebConfig.footprint_circles: must be within [1, 16]");
   return c;
 }
 
@@ -96,13 +100,15 @@ std::string_view to_string(TebResult::Status status) {
 }
 
 TimedElasticBand::TimedElasticBand(const TebConfig& config)
-    : config_(validated(config)), model_(kinematics_of(config.kinematics)) {}
+    : config_(validated(config)),
+      model_(kinematics_of(config.kinematics)),
+      footprint_(teb::Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles)) {}
 
 double TimedElasticBand::margin(const Eigen::Vector2d& p, Time t, const TebScene& scene) const {
   double m = kInf;
-  // Without a heading, the worst footprint circle: its centre is within the offset of p.
+  // Without a heading, the worst footprint circle: its centre is within the footprint's reach of p.
   if (scene.field)
-    m = teb::sample_field(*scene.field, p).distance - config_.footprint_circle_offset - config_.min_obstacle_dist;
+    m = teb::sample_field(*scene.field, p).distance - footprint_.reach() - footprint_.radius - config_.min_obstacle_dist;
   for (const PredictedPerson& person : scene.people) {
     if (!predicted_until(person, t, config_.person_prediction_extension)) continue;
     const perception::PositionPrediction at = predicted_at(person, t);
@@ -120,9 +126,9 @@ TimedElasticBand::Approach TimedElasticBand::closest_approach(const TebBand& ban
     const Eigen::Vector2d p = band.pose(i).t;
     const Time t = scene.now + band.time_of(i);
     if (scene.field) {
-      for (const Eigen::Vector2d& c : teb::footprint_circles(band.pose_vector(i), config_.footprint_circle_offset)) {
+      for (const Eigen::Vector2d& c : footprint_.centres(band.pose_vector(i))) {
         const teb::FieldSample s = teb::sample_field(*scene.field, c);
-        const double m = s.distance - config_.min_obstacle_dist;
+        const double m = s.distance - footprint_.radius - config_.min_obstacle_dist;
         if (m < a.margin) {
           const double g = s.gradient.norm();
           a = {m, i, g > 1e-9 ? Eigen::Vector2d(c - s.gradient / g * s.distance) : c, t};
@@ -141,11 +147,16 @@ TimedElasticBand::Approach TimedElasticBand::closest_approach(const TebBand& ban
 
 bool TimedElasticBand::feasible(const TebBand& band, const TebScene& scene) const {
   const int last = std::min(band.size() - 1, config_.feasibility_check_no_poses);
+  // A robot that already stands closer to a wall than feasibility_min_obstacle_dist (the base
+  // overshot its command, or a person pushed it there) may leave on any band that comes no
+  // closer: held to the floor it would stand by the wall for good.
+  const double floor =
+      scene.field ? std::min(config_.feasibility_min_obstacle_dist,
+                             teb::footprint_distance(*scene.field, band.pose_vector(0), footprint_) - 1e-3)
+                  : 0.0;
   const auto clear = [&](const Eigen::Vector3d& pose, Time t) {
     if (!pose.allFinite()) return false;
-    if (scene.field && teb::footprint_distance(*scene.field, pose, config_.footprint_circle_offset) <
-                           config_.feasibility_min_obstacle_dist)
-      return false;
+    if (scene.field && teb::footprint_distance(*scene.field, pose, footprint_) < floor) return false;
     for (const PredictedPerson& person : scene.people)
       if (predicted_until(person, t, config_.person_prediction_extension) &&
           (pose.head<2>() - predicted_at(person, t).mean).norm() < config_.feasibility_min_person_dist)

@@ -103,6 +103,7 @@ class TimedElasticBand {
 
   TebConfig config_;
   teb::Kinematics model_;
+  teb::Footprint footprint_;
   std::optional<TebBand> band_;
   std::optional<Time> last_now_;
   /// The command of the last plan(). Its change, not the change from the measured velocity, is

@@ -127,9 +127,9 @@ TEST(AvoidanceScene, ARobotThatChoseToStayKeepsItsPointRatherThanItsNextStopping
   Scene scene;
   test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);  // the paper's 2.2 m corridor
   test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
-  scene.robot = {0.0, -0.73};
-  scene.stopping_point = Eigen::Vector2d(-0.3, -0.73);  // backing up at 0.6 m/s
-  scene.previous_point = Eigen::Vector2d(-0.05, -0.73);
+  scene.robot = {0.0, -0.84};
+  scene.stopping_point = Eigen::Vector2d(-0.3, -0.84);  // backing up at 0.6 m/s
+  scene.previous_point = Eigen::Vector2d(-0.05, -0.84);
   scene.people = {{1, {3.0, 0.1}, {-1.0, 0.0}}};
   const AvoidanceChoice kept = scene.run();
   expect_reachable(scene, kept);
@@ -188,7 +188,7 @@ TEST(AvoidanceScene, ByTheCorridorWallTheRobotHoldsItsPlaceAsAPersonSwervesAway)
   Scene scene;
   test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);
   test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
-  scene.robot = {0.0, 0.73};
+  scene.robot = {0.0, 0.84};
   scene.people = {{1, {4.0, 0.0}, {-1.3, -0.1}}};
   const AvoidanceChoice held = scene.run();
   expect_reachable(scene, held);

@@ -51,7 +51,7 @@ Outcome stand_in_the_way(const Vector2d& from, const Vector2d& velocity, const T
     out.closest = std::min(out.closest, (pose.t - (from + velocity * (now + kPeriod))).norm());
     if (field)
       out.closest_wall = std::min(out.closest_wall, teb::footprint_distance(*field, Eigen::Vector3d(pose.x(), pose.y(), pose.yaw),
-                                                                             config.footprint_circle_offset));
+                                                                             teb::Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles)));
   }
   return out;
 }
@@ -116,16 +116,17 @@ TEST(EscapeVelocity, DifferentialRobotsEscapeAheadOrBackOnly) {
 }
 
 TEST(TimedElasticBand, EscapesInsteadOfBrakingWhenSomeoneComesAndNoBandIsFeasible) {
-  // The robot stands inside a wall's clearance (no band can start there) and a person walks at
-  // it along the wall: the planner reports the escape and moves along the wall, not into it.
+  // The goal lies behind a wall across the whole map, 0.1 m beyond the robot's nose (no band
+  // can start there), and a person walks at the robot along the wall: the planner reports the
+  // escape and moves along the wall, not into it.
   OccupancyGrid map = test::open_map(-4, -3, 4, 3);
-  test::fill(map, 0.2, -3.0, 0.5, 3.0);
+  test::fill(map, 0.45, -3.0, 0.6, 3.0);
   const DistanceField field(map);
   TimedElasticBand teb;
   const PredictedPerson person = walker({-0.2, 2.5}, {0.0, -1.3}, 0.0);
   TebRequest r;
   r.start = Pose2(0.0, 0.0, 0.0);
-  r.goal = Pose2(-3.0, 0.0, 0.0);
+  r.goal = Pose2(3.0, 0.0, 0.0);
   r.field = &field;
   r.people = {&person, 1};
   const TebResult result = teb.plan(r);

@@ -26,7 +26,7 @@ TEST(PotentialField, FollowsEquationsFiveToSeven) {
   EXPECT_NEAR(field.repulsive(field.min_clearance()), 90.0, 1e-6);
   EXPECT_GT(field.min_clearance(), 0.36);
   EXPECT_LT(field.min_clearance(), 0.42);
-  // Walls reach only d0_static = 0.36 m, and their iso-line leaves the Go1's 0.15 m half width
+  // Walls reach only d0_static = 0.28 m, and their iso-line leaves the Go1's 0.15 m half width
   // plus a margin.
   EXPECT_EQ(field.repulsive_static(0.4), 0.0);
   EXPECT_GT(field.repulsive(0.4), 0.0);
@@ -42,7 +42,7 @@ TEST(PotentialField, FollowsEquationsFiveToSeven) {
   field.compute(costmap, Eigen::Vector2d(-1.0, 1.0));
   EXPECT_EQ(field.goal().rule, GoalRule::kGiven);
   const Eigen::Vector2d x(1.025, 0.025);  // a cell centre ~1 m from the wall
-  const Eigen::Vector2d near_wall(1.725, 0.025);  // 0.3 m from the wall's nearest cell centre
+  const Eigen::Vector2d near_wall(1.775, 0.025);  // 0.25 m from the wall's nearest cell centre
   const double d = costmap.static_field().distance(near_wall);
   EXPECT_NEAR(field.value(near_wall),
               0.5 * 1.0 * (near_wall - Eigen::Vector2d(-1.0, 1.0)).squaredNorm() + field.repulsive_static(d), 1e-3);
@@ -128,9 +128,10 @@ TEST_F(GoalRuleTest, ACorridorWithRoomBesideStepsToTheWallInsteadOfRetreating) {
   const AvoidanceGoal goal = place({{1, {5.0, 0.15}, {-1.3, 0.0}}}, &known);
   EXPECT_EQ(goal.rule, GoalRule::kSideAsRoomAllows) << to_string(goal.rule);
   // To the robot's right (away from the person's line at y = 0.15), as far as feasible.
-  // Up to the wall, where the static barrier is still low: the Go1 side-on keeps ~0.2 m.
-  EXPECT_LT(goal.position.y(), -0.7);
-  EXPECT_GE(goal.position.y(), -1.1 + field_.min_static_clearance());
+  // Up to the wall, where the static barrier is still low: the Go1 side-on keeps ~0.13 m.
+  // (The field measures to the wall's cell centres, 0.025 m inside it.)
+  EXPECT_LT(goal.position.y(), -0.8);
+  EXPECT_GE(goal.position.y(), -1.125 + field_.min_static_clearance());
   EXPECT_NEAR(goal.position.x(), -0.5, 1e-9);  // and the same step back along the motion
   EXPECT_GE(0.15 - goal.position.y(), field_.config().goal.min_side_clearance);
 }
@@ -175,11 +176,12 @@ TEST_F(GoalRuleTest, ARobotAlreadyByTheWallStaysThereInsteadOfRetreating) {
   test::fill(known, -10.0, -10.0, 10.0, -1.1);
   test::fill(known, -10.0, 1.1, 10.0, 10.0);
   const std::vector<PredictedPerson> people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
-  costmap_.update({0.0, -0.8}, &known, {}, people);
+  costmap_.update({0.0, -0.855}, &known, {}, people);
+  ASSERT_GT(field_.repulsive_static(costmap_.static_field().distance({0.0, -0.855})), field_.config().goal.max_potential);
   field_.compute(costmap_, people);
   EXPECT_EQ(field_.goal().rule, GoalRule::kSideAsRoomAllows) << to_string(field_.goal().rule);
-  EXPECT_LT(field_.goal().position.y(), -0.6);
-  EXPECT_GT(field_.goal().position.y(), -0.81);
+  EXPECT_LT(field_.goal().position.y(), -0.7);
+  EXPECT_GE(field_.goal().position.y(), -0.855 - 1e-9);
 }
 
 TEST_F(GoalRuleTest, AnEncounterKeepsItsSideWhenOnlyAShorterStepFitsThere) {

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "planning/homotopy_detours.hpp"
 #include "planning/teb_obstacle_term.hpp"
@@ -47,13 +49,38 @@ TEST(TebObstacleField, FreeMapsAndNaNGiveInfinityWithoutSlope) {
   EXPECT_TRUE(std::isinf(teb::sample_field(field, {nan, 0.5}).distance));
 }
 
+TEST(TebFootprint, CirclesCoverTheTrunkAndStickOutLessTheMoreThereAre) {
+  const teb::Footprint two = teb::Footprint::covering(0.65, 0.30, 2);
+  ASSERT_EQ(two.offsets.size(), 2u);
+  EXPECT_NEAR(two.offsets[0], -0.1625, 1e-12);
+  EXPECT_NEAR(two.offsets[1], 0.1625, 1e-12);
+  EXPECT_NEAR(two.radius, std::hypot(0.1625, 0.15), 1e-12);  // TEB's two_circles for the Go1: 0.22 m
+  const teb::Footprint four = teb::Footprint::covering(0.65, 0.30, 4);
+  EXPECT_NEAR(four.radius, std::hypot(0.08125, 0.15), 1e-12);
+  EXPECT_NEAR(four.reach(), 0.24375, 1e-12);
+  EXPECT_LT(four.radius - 0.15, 0.025) << "four circles stick out about 2 cm beyond the trunk's sides";
+  // Every corner and every point of the sides is inside some circle.
+  const auto centres = four.centres({1.0, 2.0, 0.3});
+  const Eigen::Rotation2Dd rot(0.3);
+  for (double x = -0.325; x <= 0.325 + 1e-9; x += 0.01)
+    for (const double y : {-0.15, 0.15}) {
+      const Vector2d p = Vector2d(1.0, 2.0) + rot * Vector2d(x, y);
+      double nearest = 1e9;
+      for (const Vector2d& c : centres) nearest = std::min(nearest, (p - c).norm());
+      EXPECT_LE(nearest, four.radius + 1e-9) << x << " " << y;
+    }
+  EXPECT_THROW(teb::Footprint::covering(0.65, 0.30, 0), std::invalid_argument);
+  EXPECT_THROW(teb::Footprint::covering(0.0, 0.30, 2), std::invalid_argument);
+}
+
 TEST(TebObstacleTerm, ResidualsAreTheTwoHingesOfEachFootprintCircle) {
   OccupancyGrid map = test::open_map(-2, -2, 2, 2);
   test::fill(map, -2.0, -2.0, -1.0, 2.0);  // a wall at x <= -1
   const DistanceField field(map);
-  const double offset = 0.2;
-  const teb::ObstacleTerm term(field, offset, 0.4, 0.6, 2.0, 1.0);
-  // Side-on to the wall, 0.5 m from it: both circles inside inflation only.
+  const teb::Footprint footprint{{-0.2, 0.2}, 0.1};
+  const teb::ObstacleTerm term(field, footprint, 0.3, 0.5, 2.0, 1.0);
+  ASSERT_EQ(term.num_residuals(), 4);
+  // Side-on to the wall, 0.5 m from it (0.4 m from the circles): both inside inflation only.
   double pose[3] = {-0.5, 0.0, M_PI / 2};
   const double* params[] = {pose};
   double r[4], j[12];
@@ -62,37 +89,38 @@ TEST(TebObstacleTerm, ResidualsAreTheTwoHingesOfEachFootprintCircle) {
   const double d = field.distance({-0.5, 0.0});
   for (int k = 0; k < 2; ++k) {
     EXPECT_EQ(r[2 * k], 0.0);
-    EXPECT_NEAR(r[2 * k + 1], 1.0 * (0.6 - field.distance({-0.5, k == 0 ? offset : -offset})), 1e-12);
+    EXPECT_NEAR(r[2 * k + 1], 1.0 * (0.5 - (field.distance({-0.5, k == 0 ? -0.2 : 0.2}) - 0.1)), 1e-12);
     EXPECT_LT(j[6 * k + 3], 0.0) << "moving away from the wall (+x) lowers the residual";
   }
   EXPECT_NEAR(r[1], 0.6 - d, 0.02);
   // Facing the wall at the same place: the front circle is 0.2 m nearer, inside min_dist.
   pose[2] = M_PI;
   ASSERT_TRUE(term.Evaluate(params, r, jacobians));
-  EXPECT_GT(r[0], 0.0);
-  EXPECT_EQ(r[2], 0.0) << "the rear circle is 0.7 m from the wall";
+  EXPECT_GT(r[2], 0.0);
+  EXPECT_EQ(r[0], 0.0) << "the rear circle is 0.6 m from the wall";
   // The heading's slope agrees with a finite difference: turning side-on frees the front.
   const double h = 1e-6;
   double r_plus[4];
   pose[2] = M_PI - 0.3;
   ASSERT_TRUE(term.Evaluate(params, r, jacobians));
-  const double slope = j[2];
+  const double slope = j[6 + 2];
   pose[2] += h;
   ASSERT_TRUE(term.Evaluate(params, r_plus, nullptr));
-  EXPECT_NEAR((r_plus[0] - r[0]) / h, slope, 0.05 * std::abs(slope) + 1e-6);
+  EXPECT_NEAR((r_plus[2] - r[2]) / h, slope, 0.05 * std::abs(slope) + 1e-6);
   EXPECT_GT(slope, 0.0) << "turning back toward facing the wall (theta -> pi) raises it";
   pose[0] = 1.5;  // far away
   ASSERT_TRUE(term.Evaluate(params, r, jacobians));
   for (const double x : r) EXPECT_EQ(x, 0.0);
 }
 
-TEST(TebObstacleTerm, FootprintDistanceIsTheNearerCircle) {
+TEST(TebObstacleTerm, FootprintDistanceIsFromTheNearerCirclesSurface) {
   OccupancyGrid map = test::open_map(-2, -2, 2, 2);
   test::fill(map, -2.0, -2.0, -1.0, 2.0);
   const DistanceField field(map);
-  const double side_on = teb::footprint_distance(field, {-0.5, 0.0, M_PI / 2}, 0.2);
-  const double facing = teb::footprint_distance(field, {-0.5, 0.0, M_PI}, 0.2);
-  EXPECT_NEAR(side_on, field.distance({-0.5, 0.0}), 0.02);
+  const teb::Footprint footprint{{-0.2, 0.2}, 0.1};
+  const double side_on = teb::footprint_distance(field, {-0.5, 0.0, M_PI / 2}, footprint);
+  const double facing = teb::footprint_distance(field, {-0.5, 0.0, M_PI}, footprint);
+  EXPECT_NEAR(side_on, field.distance({-0.5, 0.0}) - 0.1, 0.02);
   EXPECT_NEAR(facing, side_on - 0.2, 0.01);
 }
 

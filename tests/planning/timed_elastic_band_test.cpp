@@ -279,11 +279,14 @@ TEST(TimedElasticBand, WarmStartKeepsTheBand) {
 }
 
 TEST(TimedElasticBand, BrakesToAStopWhenNoBandIsFeasible) {
-  // The robot stands inside an obstacle's clearance: no band can start there.
+  // A wall across the whole map 0.1 m beyond the robot's nose, and the goal behind it: every
+  // band crosses the wall, and the whole band is checked.
   OccupancyGrid map = test::open_map(-2, -2, 4, 2);
-  test::fill(map, 0.2, -1.0, 0.5, 1.0);
+  test::fill(map, 0.45, -2.0, 0.6, 2.0);
   const DistanceField field(map);
-  TimedElasticBand teb;
+  TebConfig config;
+  config.feasibility_check_no_poses = 1000;
+  TimedElasticBand teb(config);
   const Command moving{0.8, 0.0, 0.5};
   const TebResult result = teb.plan(request(0.0, {0, 0, 0}, moving, {3.0, 0.0, 0.0}, &field));
   EXPECT_EQ(result.status, TebResult::Status::kNoFeasibleBand);
@@ -291,6 +294,27 @@ TEST(TimedElasticBand, BrakesToAStopWhenNoBandIsFeasible) {
   // Slower, by no more than the limits allow in a period.
   EXPECT_NEAR(result.command.vx, 0.8 - teb.config().acc_lim_x * kPeriod, 1e-9);
   EXPECT_NEAR(result.command.wz, 0.5 - teb.config().acc_lim_theta * kPeriod, 1e-9);
+}
+
+TEST(TimedElasticBand, ARobotCloserToAWallThanTheCheckAllowsMayLeaveIt) {
+  // The base overshot its command: the robot stands at rest with its footprint circles past
+  // the wall's cell centres, far closer than feasibility_min_obstacle_dist, and no band can
+  // get clear of that within its first poses. One that comes no closer is feasible, and the
+  // robot walks on. Held to the floor, every band was infeasible and the robot stood there for
+  // good (corridor runs ended 13-15 m short of their goal).
+  OccupancyGrid map = test::open_map(-2, -2, 6, 2);
+  test::fill(map, -2.0, -2.0, 6.0, -1.1);
+  const DistanceField field(map);
+  TimedElasticBand teb;
+  const Pose2 start(0.0, -0.97, 0.0);
+  const teb::Footprint footprint = teb::Footprint::covering(
+      teb.config().footprint_length, teb.config().footprint_width, teb.config().footprint_circles);
+  const double at_start = teb::footprint_distance(field, {start.x(), start.y(), start.yaw}, footprint);
+  ASSERT_LT(at_start, 0.0);
+  const TebResult result = teb.plan(request(0.0, start, {}, {4.0, -0.5, 0.0}, &field));
+  ASSERT_TRUE(result.ok()) << result.message;
+  for (int i = 1; i < teb.band()->size(); ++i)
+    EXPECT_GE(teb::footprint_distance(field, teb.band()->pose_vector(i), footprint), at_start - 1e-3) << i;
 }
 
 TEST(TimedElasticBand, RejectsBadInputWithoutCrashing) {
