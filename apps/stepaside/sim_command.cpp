@@ -91,9 +91,12 @@ void run_sim(const SimArgs& args) {
   const auto& s = r.summary;
   fmt::print("scenario {} (seed {}, controller {}, {:.1f} s simulated at {:.1f}x real time)\n", sc.name, sc.seed,
              s["controller"].get<std::string>(), sc.duration, r.real_time_factor);
-  fmt::print("  collisions: {}   min. clearance to a person: {}\n", s["collisions"].get<int>(),
+  const nlohmann::json wall = s.contains("metrics") ? s["metrics"].value("min_static_clearance_m", nlohmann::json())
+                                                    : nlohmann::json();
+  fmt::print("  collisions: {}   min. clearance to a person: {}, to a wall: {}\n", s["collisions"].get<int>(),
              s["min_person_clearance_m"].is_null() ? std::string("no person met")
-                                                   : fmt::format("{:.2f} m", s["min_person_clearance_m"].get<double>()));
+                                                   : fmt::format("{:.2f} m", s["min_person_clearance_m"].get<double>()),
+             wall.is_number() ? fmt::format("{:.2f} m", wall.get<double>()) : std::string("no walls"));
   if (const auto m = s.find("metrics"); m != s.end() && m->contains("success") && m->at("success").is_boolean()) {
     const nlohmann::json& metrics = *m;
     const bool go_to = metrics.value("task", std::string()) == "go_to";

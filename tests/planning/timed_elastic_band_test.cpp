@@ -301,7 +301,7 @@ TEST(TimedElasticBand, ARobotCloserToAWallThanTheCheckAllowsMayLeaveIt) {
   // the wall's cell centres, far closer than feasibility_min_obstacle_dist, and no band can
   // get clear of that within its first poses. One that comes no closer is feasible, and the
   // robot walks on. Held to the floor, every band was infeasible and the robot stood there for
-  // good (corridor runs ended 13-15 m short of their goal).
+  // good (25 of 80 corridor runs ended 11-16 m short of their goal).
   OccupancyGrid map = test::open_map(-2, -2, 6, 2);
   test::fill(map, -2.0, -2.0, 6.0, -1.1);
   const DistanceField field(map);
