@@ -19,8 +19,8 @@ namespace {
 
 // summary.json's metrics in the order results.csv gives them (run_metrics.hpp documents them).
 const std::vector<std::string> kMetricColumns = {
-    "collisions",          "min_clearance_m",        "min_static_clearance_m",   "time_in_personal_space_s",
-    "time_in_social_space_s",
+    "collisions",          "min_clearance_m",        "min_static_clearance_m",
+    "time_in_personal_space_s", "time_in_social_space_s",
     "mean_extra_travel_time_s", "max_extra_travel_time_s", "mean_path_deviation_m", "max_path_deviation_m",
     "mean_lowest_speed_mps", "task",                 "success",                  "time_to_goal_s",
     "final_goal_distance_m", "return_to_home_error_m", "return_to_home_yaw_error_deg", "time_yielding_s",

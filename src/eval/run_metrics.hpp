@@ -1,5 +1,5 @@
 #pragma once
-// The figures every closed-loop run reports (docs/metrics.md): safety (collisions, clearance,
+// The figures every closed-loop run reports (docs/benchmark.md): safety (collisions, clearance,
 // time in people's personal and social space), how much the robot disturbed people against the
 // counterfactual run without it (extra travel time, path deviation, lowest speed), and how well
 // the robot did its task (success, time to goal or return-to-home error, time yielding,
@@ -72,7 +72,7 @@ struct RunTraces {
   std::vector<behavior::Transition> transitions;  ///< empty for controllers without a behaviour
 };
 
-/// summary.json's "metrics" object (keys documented in docs/metrics.md). Throws
+/// summary.json's "metrics" object (keys documented in docs/benchmark.md). Throws
 /// std::invalid_argument when the counterfactual's people do not match the run's.
 nlohmann::json compute_metrics(const RunTraces& traces, const MetricsConfig& config = {});
 

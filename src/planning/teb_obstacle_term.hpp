@@ -53,7 +53,8 @@ double footprint_distance(const DistanceField& field, const Eigen::Vector3d& pos
 
 /// Residuals (scale_min (min_dist - d_k)_+, scale_inflation (inflation_dist - d_k)_+) for each
 /// circle k of one pose (x, y, theta), d_k the distance from its surface to the nearest obstacle:
-/// TEB's two hinges per circle, 2 n residuals.
+/// TEB's two hinges per circle, 2 n residuals. The field and the footprint are held by
+/// reference: both must outlive the term (the band's problem, built and solved in one call).
 class ObstacleTerm final : public ceres::CostFunction {
  public:
   ObstacleTerm(const DistanceField& field, const Footprint& footprint, double min_dist, double inflation_dist,
