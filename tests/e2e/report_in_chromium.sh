@@ -28,6 +28,7 @@ open_report() {
     --disable-background-networking --disable-component-update --disable-sync \
     --user-data-dir="$work/profile-$name" --virtual-time-budget=5000 --dump-dom "file://$report$hash" \
     2>"$work/chromium-$name.log")
+  printf '%s\n' "$dom" >"$work/dom-$name.html"
   local result
   result=$(grep -o 'SELFTEST [A-Z]* [^<]*' <<<"$dom" || true)
   echo "$name: ${result:-no self-test result (the page script did not run to the end)}"
@@ -45,6 +46,11 @@ check() {
 check demo demo.yaml "#selftest" --duration 6 --no-mcap
 check proactive stationary_single.yaml "#selftest=lidar,tracks,ellipses,field,candidates,avoidance,band" \
   --controller proactive --duration 8 --no-mcap
+# The summary table says how close the robot came to a person and to a wall.
+for row in "min. clearance to a person" "min. clearance to a wall"; do
+  grep -q "<th>$row</th><td[^>]*>[0-9.-]* m</td>" "$work/dom-proactive.html" ||
+    { echo "proactive: the summary has no row '$row' with a distance" >&2; exit 1; }
+done
 check proactive-full stationary_single.yaml "#selftest=lidar,dynamic,tracks,avoidance" \
   --controller proactive --perception full --duration 8
 # The last run's run.mcap replayed as a bag: the report of a run without ground truth shows the
