@@ -60,7 +60,7 @@ Rollout roll_out(const EscapeRequest& request, const TebConfig& c, const teb::Fo
 
 Escape escape_velocity(const EscapeRequest& request, const TebConfig& c, teb::Kinematics model) {
   Escape out;
-  const teb::Footprint footprint = teb::Footprint::covering(c.footprint_length, c.footprint_width, c.footprint_circles);
+  const teb::Footprint footprint = teb::footprint_of(c);
   // Already closer to a wall than feasibility_min_obstacle_dist: any step that comes no closer.
   const double start_static =
       request.field ? teb::footprint_distance(*request.field, Eigen::Vector3d(request.start.x(), request.start.y(),

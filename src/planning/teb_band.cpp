@@ -48,7 +48,7 @@ teb::Kinematics kinematics_of(const std::string& name) {
 TebBand::TebBand(const TebConfig& config, teb::Kinematics model)
     : config_(config),
       model_(model),
-      footprint_(teb::Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles)) {
+      footprint_(teb::footprint_of(config)) {
   const TebConfig& c = config_;
   const bool omni = model_ == teb::Kinematics::kOmnidirectional;
   // The differential model has no vy: its bound would only fight the non-holonomic term.

@@ -47,6 +47,10 @@ Footprint Footprint::covering(double length, double width, int n) {
   return f;
 }
 
+Footprint footprint_of(const TebConfig& config) {
+  return Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles);
+}
+
 double Footprint::reach() const {
   double r = 0.0;
   for (double o : offsets) r = std::max(r, std::abs(o));

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/occupancy_grid.hpp"
+#include "planning/teb_config.hpp"
 
 namespace stepaside::planning::teb {
 
@@ -46,6 +47,9 @@ struct Footprint {
   /// The circle centres of a pose (x, y, theta) in the map frame.
   std::vector<Eigen::Vector2d> centres(const Eigen::Vector3d& pose) const;
 };
+
+/// The footprint TebConfig describes (footprint_length, footprint_width, footprint_circles).
+Footprint footprint_of(const TebConfig& config);
 
 /// The smallest distance from the footprint's circles (their surface) to the nearest obstacle at
 /// a pose (+inf without one; negative when a circle overlaps an obstacle cell centre).

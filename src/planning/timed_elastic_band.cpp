@@ -102,7 +102,7 @@ std::string_view to_string(TebResult::Status status) {
 TimedElasticBand::TimedElasticBand(const TebConfig& config)
     : config_(validated(config)),
       model_(kinematics_of(config.kinematics)),
-      footprint_(teb::Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles)) {}
+      footprint_(teb::footprint_of(config)) {}
 
 double TimedElasticBand::margin(const Eigen::Vector2d& p, Time t, const TebScene& scene) const {
   double m = kInf;

@@ -51,7 +51,7 @@ Outcome stand_in_the_way(const Vector2d& from, const Vector2d& velocity, const T
     out.closest = std::min(out.closest, (pose.t - (from + velocity * (now + kPeriod))).norm());
     if (field)
       out.closest_wall = std::min(out.closest_wall, teb::footprint_distance(*field, Eigen::Vector3d(pose.x(), pose.y(), pose.yaw),
-                                                                             teb::Footprint::covering(config.footprint_length, config.footprint_width, config.footprint_circles)));
+                                                                             teb::footprint_of(config)));
   }
   return out;
 }

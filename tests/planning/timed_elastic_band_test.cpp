@@ -307,8 +307,7 @@ TEST(TimedElasticBand, ARobotCloserToAWallThanTheCheckAllowsMayLeaveIt) {
   const DistanceField field(map);
   TimedElasticBand teb;
   const Pose2 start(0.0, -0.97, 0.0);
-  const teb::Footprint footprint = teb::Footprint::covering(
-      teb.config().footprint_length, teb.config().footprint_width, teb.config().footprint_circles);
+  const teb::Footprint footprint = teb::footprint_of(teb.config());
   const double at_start = teb::footprint_distance(field, {start.x(), start.y(), start.yaw}, footprint);
   ASSERT_LT(at_start, 0.0);
   const TebResult result = teb.plan(request(0.0, start, {}, {4.0, -0.5, 0.0}, &field));
