@@ -19,7 +19,36 @@ LocalCostmap::LocalCostmap(const LocalCostmapConfig& c) : config_(c), cells_per_
   if (!finite(c.min_obstacle_height) || !finite(c.max_obstacle_height) ||
       !(c.min_obstacle_height < c.max_obstacle_height))
     throw std::invalid_argument("local costmap: min_obstacle_height must be below max_obstacle_height");
+  if (!finite(c.known_obstacle_tolerance) || c.known_obstacle_tolerance < 0.0)
+    throw std::invalid_argument("local costmap: known_obstacle_tolerance must be >= 0");
 }
+
+namespace {
+
+// 1 where a cell lies within k cells (Chebyshev) of an occupied cell of `grid`: a running count
+// of occupied cells in a window of 2k + 1, along the rows and then along the columns.
+std::vector<std::uint8_t> near_occupied(const OccupancyGrid& grid, int k) {
+  const int w = grid.width, h = grid.height;
+  std::vector<std::uint8_t> along_rows(grid.cells.size(), 0), near(grid.cells.size(), 0);
+  const auto window = [k](int n, auto&& occupied, auto&& mark) {
+    int count = 0;
+    for (int i = 0; i < std::min(k, n); ++i) count += occupied(i);
+    for (int i = 0; i < n; ++i) {
+      if (i + k < n) count += occupied(i + k);
+      if (i - k - 1 >= 0) count -= occupied(i - k - 1);
+      if (count > 0) mark(i);
+    }
+  };
+  for (int r = 0; r < h; ++r)
+    window(w, [&](int c) { return grid.at(c, r) == OccupancyGrid::kOccupied ? 1 : 0; },
+           [&](int c) { along_rows[static_cast<size_t>(r) * w + c] = 1; });
+  for (int c = 0; c < w; ++c)
+    window(h, [&](int r) { return int(along_rows[static_cast<size_t>(r) * w + c]); },
+           [&](int r) { near[static_cast<size_t>(r) * w + c] = 1; });
+  return near;
+}
+
+}  // namespace
 
 void LocalCostmap::mark_capsule(OccupancyGrid& grid, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                 double radius) {
@@ -87,6 +116,12 @@ CostmapFusion LocalCostmap::update(const Eigen::Vector2d& robot_position, const 
     }
   }
 
+  // Computed only when some known obstacle is there to be near.
+  std::vector<std::uint8_t> near_known;
+  if (config_.known_obstacle_tolerance > 0.0 &&
+      std::find(grid.cells.begin(), grid.cells.end(), OccupancyGrid::kOccupied) != grid.cells.end())
+    near_known = near_occupied(grid, static_cast<int>(std::ceil(config_.known_obstacle_tolerance / res - 1e-9)));
+
   for (const Eigen::Vector3d& p : static_points) {
     if (!p.allFinite()) {
       ++fusion.static_points_not_finite;
@@ -102,6 +137,10 @@ CostmapFusion LocalCostmap::update(const Eigen::Vector2d& robot_position, const 
                           : std::nullopt;
     if (!cell) {
       ++fusion.static_points_outside;
+      continue;
+    }
+    if (!near_known.empty() && near_known[static_cast<size_t>(cell->y()) * grid.width + cell->x()]) {
+      ++fusion.static_points_on_known;
       continue;
     }
     grid.at(cell->x(), cell->y()) = OccupancyGrid::kOccupied;

@@ -40,6 +40,15 @@ struct LocalCostmapConfig {
   /// Known-map cells of unknown occupancy (map_server's -1) count as obstacles when true: they
   /// are usually outside the building, and nothing has shown them free.
   bool unknown_is_obstacle = true;
+  /// A static point within this of a known-map obstacle (in cells, rounded up: two at 0.05 m)
+  /// is that obstacle's face seen through the LiDAR's range noise, and marks nothing: the map
+  /// already has it. Marked, the MID360's 2 cm of noise put cells up to 0.1 m in front of a
+  /// corridor's walls (a point 2.5 sigma short is one in 160, and a wall returns thousands),
+  /// and the walls' barrier (equation 7) and the local planner kept the robot that much
+  /// further from the wall than the map says it is, off the clearance of a person passing it.
+  /// 0: every point marks. Obstacles that are not in the map are marked wherever they stand
+  /// further from it than this.
+  double known_obstacle_tolerance = 0.1;
   /// CrowdNav's human radius.
   double person_radius = 0.3;
   /// How far ahead a person's footprint is swept: a 1.3 m/s walker blocks 6.5 m ahead of them,
@@ -56,6 +65,8 @@ struct LocalCostmapConfig {
     v("min_obstacle_height", min_obstacle_height, "lowest static point that blocks the robot (map z), m");
     v("max_obstacle_height", max_obstacle_height, "highest static point that blocks the robot (map z), m");
     v("unknown_is_obstacle", unknown_is_obstacle, "known-map cells of unknown occupancy block the robot");
+    v("known_obstacle_tolerance", known_obstacle_tolerance,
+      "static points this close to a known-map obstacle are that obstacle and mark nothing (0: all mark), m");
     v("person_radius", person_radius, "radius of a person's footprint, m");
     v("sweep_time", sweep_time, "a person's footprint is swept along velocity * sweep_time, s");
   }
@@ -68,6 +79,7 @@ struct CostmapFusion {
   int static_points_out_of_band = 0;
   int static_points_outside = 0;  ///< beyond the grid
   int static_points_not_finite = 0;
+  int static_points_on_known = 0;  ///< within known_obstacle_tolerance of a known-map obstacle
   int people_swept = 0;
   int people_not_finite = 0;
 };
@@ -75,7 +87,8 @@ struct CostmapFusion {
 class LocalCostmap {
  public:
   /// Throws std::invalid_argument for a config that cannot work (size or resolution <= 0, a
-  /// grid of more than 4096 cells a side, negative radius or sweep time, an empty height band).
+  /// grid of more than 4096 cells a side, negative radius, sweep time or known-obstacle
+  /// tolerance, an empty height band).
   explicit LocalCostmap(const LocalCostmapConfig& config = {});
 
   /// Rebuilds the grid around the robot from the known map (may be null), static obstacle

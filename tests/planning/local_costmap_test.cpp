@@ -69,6 +69,35 @@ TEST(LocalCostmap, FusesTheKnownMapAndStaticPointsInTheHeightBand) {
   EXPECT_FALSE(occupied_at(lenient, {-4.5, 3.5}));
 }
 
+TEST(LocalCostmap, AStaticPointNextToAKnownWallIsThatWallAndMarksNothing) {
+  // The wall's face at x = 2; the LiDAR's range noise puts some of its returns in front of it.
+  OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
+  test::fill(known, 2.0, -10.0, 2.2, 10.0);
+  const std::vector<Eigen::Vector3d> points = {
+      {1.99, 0.0, 0.3},   // half a centimetre short: the face itself
+      {1.91, 0.5, 0.3},   // 9 cm short: within the 0.1 m tolerance
+      {1.87, -0.5, 0.3},  // 13 cm short: something in front of the wall
+      {-2.0, 0.0, 0.3},   // far from anything known: an obstacle the map does not have
+  };
+  LocalCostmap map;
+  const CostmapFusion fusion = map.update({0.0, 0.0}, &known, points, {});
+  EXPECT_EQ(fusion.static_points_on_known, 2);
+  EXPECT_EQ(fusion.static_points_used, 2);
+  EXPECT_FALSE(occupied_at(map, {1.97, 0.0}));
+  EXPECT_FALSE(occupied_at(map, {1.91, 0.5}));
+  EXPECT_TRUE(occupied_at(map, {1.87, -0.5}));
+  EXPECT_TRUE(occupied_at(map, {-2.0, 0.0}));
+  // The wall stays where the map has it: 1.975 m from the robot's cell centre to the face's
+  // cell centre at 2.025 less the grid's snapping, not the 1.9 m of the short returns.
+  EXPECT_NEAR(map.distance({0.0, 0.5}), 2.0, 0.05);
+
+  LocalCostmapConfig config;
+  config.known_obstacle_tolerance = 0.0;
+  LocalCostmap every_point(config);
+  EXPECT_EQ(every_point.update({0.0, 0.0}, &known, points, {}).static_points_used, 4);
+  EXPECT_LT(every_point.distance({0.0, 0.5}), 1.95) << "the 9 cm short return is a wall in front of the wall";
+}
+
 TEST(LocalCostmap, SweepsEachPersonAlongThePredictedMotionLongerWhenFaster) {
   const std::vector<PredictedPerson> people = {
       {1, {0.0, 2.0}, {0.0, 0.0}},   // standing: its own footprint only
@@ -124,6 +153,9 @@ TEST(LocalCostmap, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(LocalCostmap{config}, std::invalid_argument);
   config = {};
   config.sweep_time = -1.0;
+  EXPECT_THROW(LocalCostmap{config}, std::invalid_argument);
+  config = {};
+  config.known_obstacle_tolerance = -0.1;
   EXPECT_THROW(LocalCostmap{config}, std::invalid_argument);
 }
 
