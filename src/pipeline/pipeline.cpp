@@ -53,14 +53,16 @@ Eigen::Vector2d stopping_point(const Pose2& robot, const Command& v, const plann
 }
 
 // The conventional baseline is teb_local_planner's behaviour: with no feasible band it brakes
-// to a stop, and its band starts at the measured velocity. Escaping from a person who walks at
-// the robot (TebConfig::escape_horizon) and starting the band at the command the base is
-// speeding up to (TebConfig::start_from_command) are the proactive strategy's.
+// to a stop, its band starts at the measured velocity, and its command is the band's first
+// segment. Escaping from a person who walks at the robot (TebConfig::escape_horizon), starting
+// the band at the command the base is speeding up to (TebConfig::start_from_command) and
+// leading the command by the base's lag (TebConfig::command_lead) are the proactive strategy's.
 planning::TebConfig teb_for(const PipelineConfig& c) {
   planning::TebConfig teb = c.teb;
   if (c.strategy == "conventional") {
     teb.escape_horizon = 0.0;
     teb.start_from_command = false;
+    teb.command_lead = 0.0;
   }
   return teb;
 }

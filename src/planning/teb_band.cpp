@@ -82,6 +82,23 @@ Command TebBand::segment_velocity(int i) const {
   return {v[0], v[1], v[2]};
 }
 
+Command TebBand::velocity_at(double t) const {
+  const int segments = static_cast<int>(dts_.size());
+  double start = 0.0;  // of segment i
+  for (int i = 0; i < segments; ++i) {
+    const double middle = start + 0.5 * dts_[i];
+    if (t <= middle || i + 1 == segments) {
+      if (i == 0 || t >= middle) return segment_velocity(i);
+      const double previous_middle = start - 0.5 * dts_[i - 1];
+      const double s = (t - previous_middle) / (middle - previous_middle);
+      const Command a = segment_velocity(i - 1), b = segment_velocity(i);
+      return {a.vx + s * (b.vx - a.vx), a.vy + s * (b.vy - a.vy), a.wz + s * (b.wz - a.wz)};
+    }
+    start += dts_[i];
+  }
+  return {};
+}
+
 void TebBand::initialise(const Pose2& start, const Command& velocity, const Pose2& goal,
                          std::span<const Eigen::Vector2d> corners) {
   poses_.clear();

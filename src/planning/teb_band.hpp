@@ -67,6 +67,9 @@ class TebBand {
   double total_time() const;
   /// Body-frame velocity over segment i (differential: vy = 0, vx signed along the heading).
   Command segment_velocity(int i) const;
+  /// The band's velocity t after its first pose: each segment's velocity held at the middle of
+  /// its time step, linear in between, the first (last) segment's before (after) them.
+  Command velocity_at(double t) const;
   teb::Kinematics model() const { return model_; }
 
  private:

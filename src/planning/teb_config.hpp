@@ -127,6 +127,14 @@ struct TebConfig {
   /// The command holds for this long (one LiDAR frame): its change from the measured velocity
   /// is limited to what the acceleration limits allow in that time.
   double control_period = 0.1;
+  /// The base follows a command with this lag (the Go1 and the simulated base: a first-order
+  /// lag of 0.2 s), so the command is the band's velocity this far ahead of the middle of the
+  /// control period: a base that needs tau to reach a velocity then moves as the band does.
+  /// Commanded the band's first segment, the base still moved at the speed it had while the band
+  /// braked, and a sideways step at 0.6 m/s carried the robot 0.13 m past its avoidance point,
+  /// toward the corridor's wall (corridor_multi, bench seed 20). 0: the first segment's velocity
+  /// (TEB).
+  double command_lead = 0.2;
   /// The goal counts as reached within these (TEB 0.2 m / 0.2 rad; a Go1 stops precisely).
   /// Half of what regaining the remembered pose needs (0.1 m and 5 deg, issue 7), so that the
   /// base's lag when it stops does not carry it back outside.
@@ -224,6 +232,8 @@ struct TebConfig {
     v("weight_viapoint", weight_viapoint, "weight of the pull toward each via-point");
     v("weight_adapt_factor", weight_adapt_factor, "obstacle weight growth per outer iteration");
     v("control_period", control_period, "time one command holds, s");
+    v("command_lead", command_lead,
+      "the command is the band's velocity this long after the middle of the control period (the base's lag), s");
     v("xy_goal_tolerance", xy_goal_tolerance, "distance at which the goal counts as reached, m");
     v("yaw_goal_tolerance", yaw_goal_tolerance, "heading error at which the goal counts as reached, rad");
     v("homotopy_trigger_margin", homotopy_trigger_margin,

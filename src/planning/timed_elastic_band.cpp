@@ -25,6 +25,8 @@ const TebConfig& validated(const TebConfig& c) {
   if (c.escape_directions < 1 || c.escape_directions > 360)
     throw std::invalid_argument("TebConfig.escape_directions: must be within [1, 360]");
   if (!(c.control_period > 0.0)) throw std::invalid_argument("TebConfig.control_period: must be positive");
+  if (!(c.command_lead >= 0.0 && c.command_lead <= 2.0))
+    throw std::invalid_argument("TebConfig.command_lead: must be within [0, 2] s");
   if (!(c.footprint_length > 0.0 && c.footprint_length < 10.0 && c.footprint_width > 0.0 && c.footprint_width < 10.0))
     throw std::invalid_argument("TebConfig.footprint_length, footprint_width: must be within (0, 10) m");
   if (c.footprint_circles < 1 || c.footprint_circles > 16)
@@ -206,8 +208,8 @@ Command TimedElasticBand::band_start_velocity(const Command& measured) const {
 
 Command TimedElasticBand::command_from(const TebBand& band, const Command& previous) const {
   const TebConfig& c = config_;
-  const Command v = band.segment_velocity(0);
   const double h = c.control_period;
+  const Command v = band.velocity_at(0.5 * h + c.command_lead);
   const bool omni = model_ == teb::Kinematics::kOmnidirectional;
   Command cmd{std::clamp(v.vx, -c.max_vel_x_backwards, c.max_vel_x),
               omni ? std::clamp(v.vy, -c.max_vel_y, c.max_vel_y) : 0.0,

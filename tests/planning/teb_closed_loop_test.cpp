@@ -118,11 +118,11 @@ TEST(TebClosedLoop, TheSolverKeepsMovingTheBandBehindAGoalThatMovesOn) {
 struct StepAside {
   std::vector<double> vy, y;
 };
-StepAside step_aside(const TebConfig& config) {
+StepAside step_aside(const TebConfig& config, double seconds = 3.0) {
   TimedElasticBand teb(config);
   LaggedBase base;
   StepAside run;
-  for (int k = 0; k * kPeriod < 3.0; ++k) {
+  for (int k = 0; k * kPeriod < seconds; ++k) {
     TebRequest request;
     request.now = k * kPeriod;
     request.start = base.pose;
@@ -160,7 +160,25 @@ TEST(TebClosedLoop, SpeedsUpAtItsLimitsOnALaggedBase) {
   EXPECT_LE(static_cast<double>(cycles_to(from_command.y, 0.9) + 1) * kPeriod, seconds);
   TebConfig from_measured_config;
   from_measured_config.start_from_command = false;
+  from_measured_config.command_lead = 0.0;  // which would make up for some of the lag too
   EXPECT_GT(cycles_to(step_aside(from_measured_config).vy, cruise - 1e-6), at_limits);
+}
+
+// The command leads the band by the base's lag (TebConfig::command_lead), so the lagged base
+// stops where the band does: 1.5 m sideways at up to 0.65 m/s, 0.018 m past the goal.
+// Commanded the band's first segment, the base was still moving at its old speed when the band
+// braked: 0.084 m past, and back.
+TEST(TebClosedLoop, StopsAtItsGoalOnALaggedBase) {
+  const auto overshoot = [](const StepAside& run) {
+    return *std::max_element(run.y.begin(), run.y.end()) - 1.5;
+  };
+  const StepAside led = step_aside(TebConfig{}, 5.0);
+  TebConfig unled_config;
+  unled_config.command_lead = 0.0;
+  const StepAside unled = step_aside(unled_config, 5.0);
+  EXPECT_LT(overshoot(led), 0.02);
+  EXPECT_GT(overshoot(unled), 2.0 * overshoot(led));
+  EXPECT_NEAR(led.y.back(), 1.5, TebConfig{}.xy_goal_tolerance);
 }
 
 }  // namespace

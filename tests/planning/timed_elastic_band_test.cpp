@@ -92,7 +92,11 @@ PeopleAt walker(const Vector2d& from, const Vector2d& velocity) {
 }
 
 TEST(TimedElasticBand, ReachesAGoalInFreeSpace) {
-  TimedElasticBand teb;
+  // drive()'s base follows each command at once: nothing to lead (TebConfig::command_lead). Led
+  // by 0.2 s, the commands of the last metres crept toward the goal (11.1 s).
+  TebConfig config;
+  config.command_lead = 0.0;
+  TimedElasticBand teb(config);
   const Pose2 goal(4.0, 1.0, 0.5);
   const Drive run = drive(teb, {0, 0, 0}, goal, nullptr);
   ASSERT_TRUE(run.reached) << run.poses.back().x() << ", " << run.poses.back().y();
