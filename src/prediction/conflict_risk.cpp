@@ -47,14 +47,15 @@ ConflictRisk::ConflictRisk(const ConflictRiskConfig& c) : config_(c) {
   const auto non_negative = [](double x) { return std::isfinite(x) && x >= 0.0; };
   if (!non_negative(c.max_velocity_sigma) || !non_negative(c.safety_radius) || !non_negative(c.uncertainty_sigmas) ||
       !non_negative(c.clear_uncertainty_sigmas) || !non_negative(c.uncertainty_horizon) ||
-      !non_negative(c.rise_time) || !non_negative(c.clear_time) || !non_negative(c.clear_margin))
+      !non_negative(c.rise_time) || !non_negative(c.clear_time) || !non_negative(c.clear_margin) ||
+      !non_negative(c.unknown_motion_reach))
     throw std::invalid_argument(
         "conflict risk: max_velocity_sigma, safety_radius, uncertainty_sigmas, clear_uncertainty_sigmas, "
-        "uncertainty_horizon, rise_time, clear_time and clear_margin must be finite and >= 0");
+        "uncertainty_horizon, rise_time, clear_time, clear_margin and unknown_motion_reach must be finite and >= 0");
 }
 
 bool ConflictRisk::risk() const {
-  return std::any_of(state_.begin(), state_.end(), [](const auto& entry) { return entry.second.risk; });
+  return held_ || std::any_of(state_.begin(), state_.end(), [](const auto& entry) { return entry.second.risk; });
 }
 
 bool ConflictRisk::step(Hysteresis& h, Time t, bool conflict, bool clear) const {
@@ -175,6 +176,7 @@ ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, 
   last_t_ = t_now;
   has_last_t_ = true;
 
+  const bool was_risk = risk();
   std::unordered_map<TrackId, Hysteresis> next_state;
   for (const TrackId id : tracks) {
     std::optional<TrackConflict> c = assess(t_now, predictor, id, robot_future);
@@ -201,6 +203,14 @@ ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, 
     }
   }
   state_ = std::move(next_state);
+  const double reach = config_.safety_radius + config_.unknown_motion_reach;
+  // Nor while a conflict is rising (rise_time): the person whose velocity has just become known
+  // may be walking at the robot, and the flag would come down for the frames in between.
+  out.held = was_risk && !out.risk && std::any_of(out.tracks.begin(), out.tracks.end(), [&](const TrackConflict& c) {
+               return c.predicted_conflict || (!c.horizon_trusted && c.current_distance < reach);
+             });
+  held_ = out.held;
+  out.risk = out.risk || out.held;
   return out;
 }
 

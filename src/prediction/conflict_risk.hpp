@@ -80,6 +80,13 @@ struct ConflictRiskConfig {
   /// and missed its goal in the crowd more often (crowd_replay, 60 seeds: goals 44 -> 52 of 60
   /// with truth perception, 36 -> 44 with full, the other scenarios' cycles unchanged).
   double clear_margin = 0.0;
+  /// A raised risk does not clear while a track whose velocity is not known yet
+  /// (max_velocity_sigma) is within safety_radius + this: it may be walking at the robot. Its
+  /// velocity is known within half a second, in which a walker covers 0.7 m. Without it, a
+  /// person found 1.6 m behind a robot that was backing away from others was judged where they
+  /// stood, the robot resumed, and the person, catching up at 1.4 m/s, walked into it
+  /// (crowd_replay, full perception, bench seed 4).
+  double unknown_motion_reach = 1.0;
 
   template <class V>
   void visit(V& v) {
@@ -96,6 +103,8 @@ struct ConflictRiskConfig {
     v("rise_time", rise_time, "how long a predicted conflict must persist before the risk flag rises, s");
     v("clear_time", clear_time, "how long the prediction must stay clear before the risk flag clears, s");
     v("clear_margin", clear_margin, "extra distance beyond safety_radius the prediction must keep to clear, m");
+    v("unknown_motion_reach", unknown_motion_reach,
+      "a raised risk does not clear while a track of unknown velocity is within safety_radius + this, m");
   }
 };
 
@@ -131,7 +140,10 @@ struct ConflictAssessment {
   Time t = 0.0;
   std::vector<TrackConflict> tracks;  ///< in the order of the ids given (unknown ids left out)
   int unknown_tracks = 0;             ///< ids the predictor does not know
-  bool risk = false;                  ///< any track's flag
+  bool risk = false;                  ///< any track's flag, or held
+  /// Every flag is down, but a raised risk is held: a track of unknown velocity is near, or a
+  /// conflict is rising.
+  bool held = false;
 };
 
 class ConflictRisk {
@@ -143,6 +155,8 @@ class ConflictRisk {
   /// track not listed is forgotten, except that one whose flag was up keeps it (in `risk`, not
   /// in `tracks`) until clear_time has passed, as if its prediction had turned clear: losing a
   /// track for a few frames is no sign that the person has gone.
+  /// A raised risk is held (ConflictAssessment::held) while a track whose horizon is not trusted
+  /// yet stands within safety_radius + unknown_motion_reach, or a track's conflict is rising.
   /// A rejected call returns its status, no tracks and the risk flag as it was.
   ConflictAssessment update(Time t_now, const Predictor& predictor, std::span<const TrackId> tracks,
                             std::span<const StampedPose> robot_future);
@@ -179,6 +193,7 @@ class ConflictRisk {
 
   ConflictRiskConfig config_;
   std::unordered_map<TrackId, Hysteresis> state_;
+  bool held_ = false;
   Time last_t_ = 0.0;
   bool has_last_t_ = false;
 };

@@ -170,6 +170,57 @@ TEST(ConflictRisk, ClearsOnlyAfterThePersonLeftTheSafetyZoneForClearTime) {
   EXPECT_GE(cleared_at - t_leave, risk.config().clear_time);
 }
 
+// Someone found near a robot whose risk is up may be walking at it: until their velocity is
+// known (max_velocity_sigma) the risk is held, then judged on their prediction.
+TEST(ConflictRisk, ARaisedRiskIsHeldWhileSomeoneNearbyHasNoKnownVelocityYet) {
+  constexpr TrackId kNewcomer = 8;
+  const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
+  // A person standing 1 m in front of the robot raises the risk, then walks off at 1 m/s.
+  // `newcomer_from`: when someone is found 1.8 m behind the robot, walking at it at 1.4 m/s
+  // or standing. Returns when the risk clears (or 0) and whether it was held.
+  struct Run {
+    double cleared_at = 0.0;
+    bool held = false, cleared_while_unknown = false, newcomer_raised = false;
+  };
+  const auto run = [&](double newcomer_from, bool walks) {
+    Predictor predictor;
+    ConflictRisk risk;
+    Run r;
+    for (int k = 0; k <= 80; ++k) {
+      const double t = 0.1 * k;
+      predictor.update(kId, t, Eigen::Vector2d(1.0 + std::max(0.0, t - 0.6), 0.0));
+      std::vector<TrackId> ids = {kId};
+      if (newcomer_from > 0.0 && t >= newcomer_from - 1e-9) {
+        predictor.update(kNewcomer, t, Eigen::Vector2d(-1.8 + (walks ? 1.4 * (t - newcomer_from) : 0.0), 0.0));
+        ids.push_back(kNewcomer);
+      }
+      const bool was = risk.risk();
+      const ConflictAssessment a = risk.update(t, predictor, ids, robot);
+      r.held = r.held || a.held;
+      if (a.tracks.size() == 2) {
+        r.cleared_while_unknown = r.cleared_while_unknown || (!a.tracks[1].horizon_trusted && !a.risk);
+        r.newcomer_raised = r.newcomer_raised || a.tracks[1].risk;
+      }
+      if (was && !a.risk && r.cleared_at == 0.0) r.cleared_at = t;
+    }
+    return r;
+  };
+  const Run alone = run(0.0, false);
+  ASSERT_GT(alone.cleared_at, 1.0);
+  EXPECT_FALSE(alone.held);
+  // Found just before the risk would have cleared.
+  const Run walker = run(alone.cleared_at - 0.2, true);
+  EXPECT_TRUE(walker.held);
+  EXPECT_FALSE(walker.cleared_while_unknown);
+  EXPECT_TRUE(walker.newcomer_raised) << "the walker's own flag takes over from the hold";
+  const Run stander = run(alone.cleared_at - 0.2, false);
+  EXPECT_TRUE(stander.held);
+  EXPECT_FALSE(stander.cleared_while_unknown);
+  EXPECT_FALSE(stander.newcomer_raised);
+  EXPECT_GT(stander.cleared_at, alone.cleared_at) << "held until the standing person's velocity is known";
+  EXPECT_LT(stander.cleared_at, alone.cleared_at + 0.8);
+}
+
 TEST(ConflictRisk, UsesTheRobotsPlannedPathWithItsTiming) {
   Predictor predictor;
   // A person standing 3 m ahead and 0.5 m to the left.
