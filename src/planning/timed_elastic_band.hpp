@@ -15,9 +15,9 @@
 //      between them) clear static obstacles and the predicted people;
 //   5. the command for the next control period is the chosen band's velocity command_lead (the
 //      base's lag) after the middle of that period, so that the lagging base moves as the band
-//      does, within the velocity limits and an acceleration limit's step from the last command. While
-//      the base speeds up toward that command the band starts at it too, not at the measured
-//      velocity, which lags it (TebConfig::start_from_command). With
+//      does, within the velocity limits and an acceleration limit's step from the last command.
+//      While the base speeds up toward that command the band starts at it too, not at the
+//      measured velocity, which lags it (TebConfig::start_from_command). With
 //      no feasible band the band is dropped and the robot brakes to a stop within its limits,
 //      unless a person is predicted to come near: then it takes the escape velocity that keeps
 //      it farthest from them (escape_velocity.hpp).
@@ -96,9 +96,9 @@ class TimedElasticBand {
   double selection_cost(const TebBand& band, const TebScene& scene) const;
   /// Where the band's velocity starts: see TebConfig::start_from_command.
   Command band_start_velocity(const Command& measured) const;
-  /// The band's velocity at command_lead after the middle of the control period, within the
-  /// velocity limits and an acceleration limit's step of
-  /// `previous` (the last command, else the measured velocity).
+  /// The band's velocity command_lead after the middle of the control period, within the
+  /// velocity limits and an acceleration limit's step of `previous` (the last command, else the
+  /// measured velocity).
   Command command_from(const TebBand& band, const Command& previous) const;
   /// From `previous` toward zero as fast as the acceleration limits allow in one period.
   Command braking(const Command& previous) const;

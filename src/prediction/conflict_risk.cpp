@@ -204,8 +204,9 @@ ConflictAssessment ConflictRisk::update(Time t_now, const Predictor& predictor, 
   }
   state_ = std::move(next_state);
   const double reach = config_.safety_radius + config_.unknown_motion_reach;
-  // Nor while a conflict is rising (rise_time): the person whose velocity has just become known
-  // may be walking at the robot, and the flag would come down for the frames in between.
+  // A raised risk does not clear while someone near has no known velocity yet (they may be
+  // walking at the robot), nor while a conflict is rising (rise_time): the risk would come down
+  // for the frames between a newcomer's velocity becoming known and their own flag rising.
   out.held = was_risk && !out.risk && std::any_of(out.tracks.begin(), out.tracks.end(), [&](const TrackConflict& c) {
                return c.predicted_conflict || (!c.horizon_trusted && c.current_distance < reach);
              });
