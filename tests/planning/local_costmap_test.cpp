@@ -74,7 +74,7 @@ TEST(LocalCostmap, AStaticPointNextToAKnownWallIsThatWallAndMarksNothing) {
   OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
   test::fill(known, 2.0, -10.0, 2.2, 10.0);
   const std::vector<Eigen::Vector3d> points = {
-      {1.99, 0.0, 0.3},   // half a centimetre short: the face itself
+      {1.99, 0.0, 0.3},   // a centimetre short: the face itself
       {1.91, 0.5, 0.3},   // 9 cm short: within the 0.1 m tolerance
       {1.87, -0.5, 0.3},  // 13 cm short: something in front of the wall
       {-2.0, 0.0, 0.3},   // far from anything known: an obstacle the map does not have
@@ -87,8 +87,7 @@ TEST(LocalCostmap, AStaticPointNextToAKnownWallIsThatWallAndMarksNothing) {
   EXPECT_FALSE(occupied_at(map, {1.91, 0.5}));
   EXPECT_TRUE(occupied_at(map, {1.87, -0.5}));
   EXPECT_TRUE(occupied_at(map, {-2.0, 0.0}));
-  // The wall stays where the map has it: 1.975 m from the robot's cell centre to the face's
-  // cell centre at 2.025 less the grid's snapping, not the 1.9 m of the short returns.
+  // The wall stays where the map has it, 2 m away, not where the short returns are.
   EXPECT_NEAR(map.distance({0.0, 0.5}), 2.0, 0.05);
 
   LocalCostmapConfig config;

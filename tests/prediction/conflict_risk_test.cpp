@@ -175,9 +175,9 @@ TEST(ConflictRisk, ClearsOnlyAfterThePersonLeftTheSafetyZoneForClearTime) {
 TEST(ConflictRisk, ARaisedRiskIsHeldWhileSomeoneNearbyHasNoKnownVelocityYet) {
   constexpr TrackId kNewcomer = 8;
   const std::vector<StampedPose> robot = idle_robot_at(0.0, 0.0);
-  // A person standing 1 m in front of the robot raises the risk, then walks off at 1 m/s.
-  // `newcomer_from`: when someone is found 1.8 m behind the robot, walking at it at 1.4 m/s
-  // or standing. Returns when the risk clears (or 0) and whether it was held.
+  // A person standing 1 m in front of the robot raises the risk, then walks off at 1 m/s. From
+  // `newcomer_from` (0: never) someone is tracked 1.8 m behind the robot, walking at it at
+  // 1.4 m/s or standing. The run says when the risk cleared (0: never) and whether it was held.
   struct Run {
     double cleared_at = 0.0;
     bool held = false, cleared_while_unknown = false, newcomer_raised = false;
