@@ -152,24 +152,36 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
     path.push_back(length <= left ? *it : Eigen::Vector2d(path.back() + (left / length) * step));
     left -= length;
   }
-  // Unless the way back leads into the path of someone catching up from behind: a robot that had
-  // walked on away from them turned back into them (crowd_replay, truth perception: in 8 of 16
-  // runs with contact over 120 seeds the fallback's point lay toward the person in the last
-  // 1-2 s). Only people walking the way the robot faces count. A corridor's oncoming people walk
-  // against it, and after backing up from them by the wall the way back (toward them, alongside
-  // their path) is what lets the robot go on: counting them too, corridor_multi reached its goal
-  // in 13 instead of 18 of 20 runs with full perception.
+  // Unless the way back leads into someone's path, in one of two ways.
+  // - Toward someone catching up from behind: a robot that had walked on away from them turned
+  //   back into them (crowd_replay, truth perception: in 8 of 16 runs with contact over 120
+  //   seeds the fallback's point lay toward the person in the last 1-2 s). Only people walking
+  //   the way the robot faces count here. A corridor's oncoming people walk against it, and after
+  //   backing up from them by the wall the way back (toward them, alongside their path) is what
+  //   lets the robot go on: counting them too, corridor_multi reached its goal in 13 instead of
+  //   18 of 20 runs with full perception.
+  // - Back across the lane of anyone coming closer: the way back ends nearer to the line they
+  //   walk than the robot stands. By the corridor's wall the way back was the side step the
+  //   robot had come by, and it led to the centre line in front of three oncoming people
+  //   (corridor_multi, truth perception, bench seed 19: 0.30 m).
   const Eigen::Vector2d facing(std::cos(request.robot_yaw), std::sin(request.robot_yaw));
   const auto into_someones_path = [&](const Eigen::Vector2d& end) {
     for (const prediction::PredictedPerson& person : request.people) {
       if (!person.position.allFinite() || !person.velocity.allFinite()) continue;
       const double speed = person.velocity.norm();
       if (speed < 1e-6 || person.velocity.dot(robot - person.position) <= 0.0) continue;  // not coming closer
-      if (!(person.velocity.dot(facing) > 0.0)) continue;  // not catching up from behind (or no heading)
-      if ((end - person.position).norm() >= (robot - person.position).norm()) continue;
       const Eigen::Vector2d along = person.velocity / speed;
       const double u = (end - person.position).dot(along);
-      if (u > 0.0 && (end - person.position - u * along).norm() < config_.fallback_lane) return true;
+      if (u <= 0.0) continue;  // behind them
+      const auto off_their_line = [&](const Eigen::Vector2d& x) {
+        const Eigen::Vector2d e = x - person.position;
+        return std::abs(e.x() * along.y() - e.y() * along.x());
+      };
+      const double lateral = off_their_line(end);
+      if (lateral >= config_.fallback_lane) continue;
+      if (lateral < off_their_line(robot)) return true;  // back across their lane
+      const bool catching_up = person.velocity.dot(facing) > 0.0;  // false with no heading
+      if (catching_up && (end - person.position).norm() < (robot - person.position).norm()) return true;
     }
     return false;
   };

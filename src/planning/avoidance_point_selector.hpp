@@ -38,7 +38,8 @@
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
 // fallback_distance along the way the robot came (its recent positions), unless that way leads
-// into the path of someone catching up from behind, or else out of the people's way: of
+// into someone's path (toward someone catching up from behind, or back across the lane of anyone
+// coming closer), or else out of the people's way: of
 // fallback_directions points fallback_distance away, the one whose straight walk there keeps
 // the robot farthest from everyone's predicted motion (fallback_horizon), or, with nobody around
 // or every way blocked by static obstacles, it stays where it is.
@@ -82,9 +83,10 @@ struct AvoidancePointConfig {
   /// one, a way ahead of someone catching up looks clear because they arrive after it ends.
   double fallback_speed = 0.8;      ///< m/s
   double fallback_horizon = 5.0;    ///< s
-  /// The way back counts as leading into the way of someone catching up from behind (coming
-  /// closer, walking the way the robot faces) when its end lies nearer to them than the robot
-  /// does and within this of the line they walk ahead of them: the Go1's 0.15 m half width
+  /// The way back counts as leading into the path of someone coming closer when its end lies
+  /// within this of the line they walk ahead of them and either nearer to that line than the
+  /// robot stands (back across their lane) or, for someone catching up from behind (walking the
+  /// way the robot faces), nearer to them than the robot is: the Go1's 0.15 m half width
   /// side-on, a 0.25 m person and 0.2 m (AvoidanceGoalConfig::min_side_clearance).
   double fallback_lane = 0.6;       ///< m
   int seed = 1;
@@ -109,8 +111,8 @@ struct AvoidancePointConfig {
     v("fallback_horizon", fallback_horizon,
       "each way out is scored by its closest approach to the people's predictions over this time, s");
     v("fallback_lane", fallback_lane,
-      "the way back is not taken when it ends nearer to someone catching up from behind and within this of their "
-      "path ahead, m");
+      "the way back is not taken when it ends within this of the path ahead of someone coming closer and nearer "
+      "to that path than the robot, or nearer to them if they catch up from behind, m");
     v("seed", seed, "seed of the sampler (each call starts from it)");
   }
 };

@@ -255,6 +255,29 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   EXPECT_STRNE(to_string(stay.outcome), "unknown");
 }
 
+TEST(AvoidanceScene, ByTheWallWithNothingFeasibleTheWayBackDoesNotLeadAcrossTheOncomingLane) {
+  // The robot stands by the wall of the 2.2 m corridor, where it stepped from the centre line;
+  // two people come along the corridor, one of them drifting toward its side, and leave nothing
+  // feasible. The way it came is its side step, back to the centre line in front of them
+  // (corridor_multi, truth perception, bench seed 19): not taken.
+  Scene scene;
+  test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);
+  test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
+  scene.robot = {0.0, -0.89};
+  scene.came_from = {{-0.5, 0.0}, {0.0, 0.0}, {0.0, -0.45}};
+  scene.people = {{1, {1.7, 0.2}, {-1.2, 0.15}}, {2, {3.0, 0.0}, {-1.1, 0.0}}, {3, {5.0, -0.1}, {-1.4, -0.08}}};
+  const AvoidanceChoice choice = scene.run();
+  ASSERT_NE(choice.outcome, AvoidanceOutcome::kSelected) << "the scene no longer leaves nothing feasible: " << choice.message;
+  EXPECT_NE(choice.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << choice.message;
+  EXPECT_LT(choice.point.y(), -0.75) << choice.message;  // still by the wall
+  EXPECT_NE(choice.message.find("leads into someone's path"), std::string::npos) << choice.message;
+  // Along the wall, the way back is still taken.
+  scene.came_from = {{-1.0, -0.89}, {1.0, -0.89}};
+  const AvoidanceChoice along = scene.run();
+  EXPECT_EQ(along.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << along.message;
+  EXPECT_NEAR(along.point.x(), 1.0, 1e-9);
+}
+
 TEST(AvoidanceScene, WhileTheGoalHoldsItsSideXStarStaysThere) {
   // A person walking at the robot along y = 0, 8 m away; the encounter's side step was to the
   // robot's right (y < 0), where a wall with a shallow recess leaves too little room for a side
