@@ -30,10 +30,11 @@ AvoidancePointSelector::AvoidancePointSelector(const AvoidancePointConfig& c) : 
     throw std::invalid_argument("avoidance point: sample_radius must be > 0");
   if (!non_negative(c.w_safe) || !non_negative(c.w_dist) || !non_negative(c.w_pot) || !non_negative(c.w_hyst) ||
       !non_negative(c.safety_saturation) || !non_negative(c.fallback_distance) || !non_negative(c.fallback_lane) ||
-      !non_negative(c.fallback_horizon) || !(c.people_potential_saturation >= 0.0))
+      !non_negative(c.fallback_lane_tolerance) || !non_negative(c.fallback_horizon) ||
+      !(c.people_potential_saturation >= 0.0))
     throw std::invalid_argument(
-        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance, fallback_lane "
-        "and fallback_horizon must be >= 0");
+        "avoidance point: weights, safety_saturation, people_potential_saturation, fallback_distance, fallback_lane, "
+        "fallback_lane_tolerance and fallback_horizon must be >= 0");
   if (c.fallback_directions < 1) throw std::invalid_argument("avoidance point: fallback_directions must be >= 1");
   if (!non_negative(c.fallback_speed) || c.fallback_speed == 0.0)
     throw std::invalid_argument("avoidance point: fallback_speed must be > 0");
@@ -152,7 +153,8 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
     path.push_back(length <= left ? *it : Eigen::Vector2d(path.back() + (left / length) * step));
     left -= length;
   }
-  // Unless the way back leads into someone's path, in one of two ways.
+  // Unless the way back leads into someone's path: ahead of them by no more than they walk in
+  // fallback_horizon (the people who matter to the swept footprints), in one of two ways.
   // - Toward someone catching up from behind: a robot that had walked on away from them turned
   //   back into them (crowd_replay, truth perception: in 8 of 16 runs with contact over 120
   //   seeds the fallback's point lay toward the person in the last 1-2 s). Only people walking
@@ -160,10 +162,12 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
   //   backing up from them by the wall the way back (toward them, alongside their path) is what
   //   lets the robot go on: counting them too, corridor_multi reached its goal in 13 instead of
   //   18 of 20 runs with full perception.
-  // - Back across the lane of anyone coming closer: the way back ends nearer to the line they
-  //   walk than the robot stands. By the corridor's wall the way back was the side step the
-  //   robot had come by, and it led to the centre line in front of three oncoming people
-  //   (corridor_multi, truth perception, bench seed 19: 0.30 m).
+  // - Into the lane of anyone coming closer: ahead of them, the way back crosses the line they
+  //   walk, or ends within fallback_lane of it and more than fallback_lane_tolerance nearer to
+  //   it than the robot stands. By the corridor's wall the way back was the side step the robot
+  //   had come by, and it led to the centre line in front of three oncoming people
+  //   (corridor_multi, truth perception, bench seed 19: 0.30 m). The tolerance lets a way back
+  //   along the wall through someone's heading drift.
   const Eigen::Vector2d facing(std::cos(request.robot_yaw), std::sin(request.robot_yaw));
   const auto into_someones_path = [&](const Eigen::Vector2d& end) {
     for (const prediction::PredictedPerson& person : request.people) {
@@ -172,14 +176,17 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
       if (speed < 1e-6 || person.velocity.dot(robot - person.position) <= 0.0) continue;  // not coming closer
       const Eigen::Vector2d along = person.velocity / speed;
       const double u = (end - person.position).dot(along);
-      if (u <= 0.0) continue;  // behind them
-      const auto off_their_line = [&](const Eigen::Vector2d& x) {
+      if (u <= 0.0 || u > speed * config_.fallback_horizon) continue;  // behind them, or beyond the horizon
+      // Signed distance from their line, positive on their left.
+      const auto offset = [&](const Eigen::Vector2d& x) {
         const Eigen::Vector2d e = x - person.position;
-        return std::abs(e.x() * along.y() - e.y() * along.x());
+        return along.x() * e.y() - along.y() * e.x();
       };
-      const double lateral = off_their_line(end);
+      const double from_robot = offset(robot), from_end = offset(end);
+      if (from_robot * from_end < 0.0) return true;  // across their line
+      const double lateral = std::abs(from_end);
       if (lateral >= config_.fallback_lane) continue;
-      if (lateral < off_their_line(robot)) return true;  // back across their lane
+      if (lateral < std::abs(from_robot) - config_.fallback_lane_tolerance) return true;  // into their lane
       const bool catching_up = person.velocity.dot(facing) > 0.0;  // false with no heading
       if (catching_up && (end - person.position).norm() < (robot - person.position).norm()) return true;
     }

@@ -38,8 +38,8 @@
 //
 // When no candidate is feasible the selector falls back, and says so in the result: it retreats
 // fallback_distance along the way the robot came (its recent positions), unless that way leads
-// into someone's path (toward someone catching up from behind, or back across the lane of anyone
-// coming closer), or else out of the people's way: of
+// into someone's path (toward someone catching up from behind, or into or across the lane of
+// anyone coming closer), or else out of the people's way: of
 // fallback_directions points fallback_distance away, the one whose straight walk there keeps
 // the robot farthest from everyone's predicted motion (fallback_horizon), or, with nobody around
 // or every way blocked by static obstacles, it stays where it is.
@@ -83,12 +83,16 @@ struct AvoidancePointConfig {
   /// one, a way ahead of someone catching up looks clear because they arrive after it ends.
   double fallback_speed = 0.8;      ///< m/s
   double fallback_horizon = 5.0;    ///< s
-  /// The way back counts as leading into the path of someone coming closer when its end lies
-  /// within this of the line they walk ahead of them and either nearer to that line than the
-  /// robot stands (back across their lane) or, for someone catching up from behind (walking the
-  /// way the robot faces), nearer to them than the robot is: the Go1's 0.15 m half width
-  /// side-on, a 0.25 m person and 0.2 m (AvoidanceGoalConfig::min_side_clearance).
+  /// The way back counts as leading into the path of someone coming closer when, ahead of
+  /// them, it crosses the line they walk, or its end lies within this of that line and either
+  /// more than fallback_lane_tolerance nearer to it than the robot stands or, for someone
+  /// catching up from behind (walking the way the robot faces), nearer to them than the robot
+  /// is: the Go1's 0.15 m half width side-on, a 0.25 m person and 0.2 m
+  /// (AvoidanceGoalConfig::min_side_clearance).
   double fallback_lane = 0.6;       ///< m
+  /// A heading estimate a few degrees off tilts someone's line toward a way back that runs
+  /// parallel to it: 0.06 m over the 1 m of fallback_distance for 3.3 degrees.
+  double fallback_lane_tolerance = 0.1;  ///< m
   int seed = 1;
 
   template <class V>
@@ -111,8 +115,11 @@ struct AvoidancePointConfig {
     v("fallback_horizon", fallback_horizon,
       "each way out is scored by its closest approach to the people's predictions over this time, s");
     v("fallback_lane", fallback_lane,
-      "the way back is not taken when it ends within this of the path ahead of someone coming closer and nearer "
-      "to that path than the robot, or nearer to them if they catch up from behind, m");
+      "the way back is not taken when it ends within this of the path ahead of someone coming closer and either "
+      "nearer to that path than the robot (by fallback_lane_tolerance) or, if they catch up from behind, nearer to "
+      "them; nor when it crosses that path, m");
+    v("fallback_lane_tolerance", fallback_lane_tolerance,
+      "how much nearer to someone's path than the robot the way back may end before it counts as leading into it, m");
     v("seed", seed, "seed of the sampler (each call starts from it)");
   }
 };

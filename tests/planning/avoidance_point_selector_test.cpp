@@ -255,11 +255,12 @@ TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
   EXPECT_STRNE(to_string(stay.outcome), "unknown");
 }
 
-TEST(AvoidanceScene, ByTheWallWithNothingFeasibleTheWayBackDoesNotLeadAcrossTheOncomingLane) {
+TEST(AvoidanceScene, ByTheWallWithNothingFeasibleTheWayBackDoesNotLeadIntoTheOncomingLane) {
   // The robot stands by the wall of the 2.2 m corridor, where it stepped from the centre line;
-  // two people come along the corridor, one of them drifting toward its side, and leave nothing
-  // feasible. The way it came is its side step, back to the centre line in front of them
-  // (corridor_multi, truth perception, bench seed 19): not taken.
+  // three people come along the corridor, the last of them drifting toward the robot's wall,
+  // and leave nothing feasible. The way it came is its side step, back to the centre line in
+  // front of them (corridor_multi, truth perception, bench seed 19): not taken; the robot steps
+  // out of their way along the wall instead.
   Scene scene;
   test::fill(scene.known, -10.0, -10.0, 10.0, -1.1);
   test::fill(scene.known, -10.0, 1.1, 10.0, 10.0);
@@ -268,14 +269,27 @@ TEST(AvoidanceScene, ByTheWallWithNothingFeasibleTheWayBackDoesNotLeadAcrossTheO
   scene.people = {{1, {1.7, 0.2}, {-1.2, 0.15}}, {2, {3.0, 0.0}, {-1.1, 0.0}}, {3, {5.0, -0.1}, {-1.4, -0.08}}};
   const AvoidanceChoice choice = scene.run();
   ASSERT_NE(choice.outcome, AvoidanceOutcome::kSelected) << "the scene no longer leaves nothing feasible: " << choice.message;
-  EXPECT_NE(choice.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << choice.message;
+  EXPECT_EQ(choice.outcome, AvoidanceOutcome::kFallbackAwayFromPeople) << choice.message;
   EXPECT_LT(choice.point.y(), -0.75) << choice.message;  // still by the wall
   EXPECT_NE(choice.message.find("leads into someone's path"), std::string::npos) << choice.message;
-  // Along the wall, the way back is still taken.
-  scene.came_from = {{-1.0, -0.89}, {1.0, -0.89}};
-  const AvoidanceChoice along = scene.run();
-  EXPECT_EQ(along.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << along.message;
-  EXPECT_NEAR(along.point.x(), 1.0, 1e-9);
+  // Nor is half of that side step, which ends in their lane without crossing anyone's line.
+  scene.came_from = {{0.0, -0.45}};
+  EXPECT_EQ(scene.run().outcome, AvoidanceOutcome::kFallbackAwayFromPeople);
+  // Along the wall the way back is taken, either way: toward the people, and away from them
+  // although the last one's line comes 0.06 m nearer there (fallback_lane_tolerance).
+  for (const double ahead : {1.0, -1.0}) {
+    scene.came_from = {{-ahead, -0.89}, {ahead, -0.89}};
+    const AvoidanceChoice along = scene.run();
+    EXPECT_EQ(along.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << along.message;
+    EXPECT_NEAR(along.point.x(), ahead, 1e-9);
+  }
+  // A way back across someone's line is not taken, even where it ends beyond their lane.
+  scene.people = {{1, {4.0, -0.3}, {-1.3, 0.0}}};
+  scene.robot = {0.0, -0.8};
+  scene.came_from = {{0.0, 0.4}};
+  const AvoidanceChoice across = scene.run();
+  ASSERT_NE(across.outcome, AvoidanceOutcome::kSelected) << across.message;
+  EXPECT_NE(across.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << across.message;
 }
 
 TEST(AvoidanceScene, WhileTheGoalHoldsItsSideXStarStaysThere) {
