@@ -283,7 +283,8 @@ TEST(AvoidanceScene, ByTheWallWithNothingFeasibleTheWayBackDoesNotLeadIntoTheOnc
     EXPECT_EQ(along.outcome, AvoidanceOutcome::kFallbackRetreatAlongPath) << along.message;
     EXPECT_NEAR(along.point.x(), ahead, 1e-9);
   }
-  // A way back across someone's line is not taken, even where it ends beyond their lane.
+  // A way back across someone's line is not taken, though it ends no nearer to it than the robot
+  // stands (0.5 m on the other side).
   scene.people = {{1, {4.0, -0.3}, {-1.3, 0.0}}};
   scene.robot = {0.0, -0.8};
   scene.came_from = {{0.0, 0.4}};
