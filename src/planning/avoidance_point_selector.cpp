@@ -162,9 +162,9 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
   //   backing up from them by the wall the way back (toward them, alongside their path) is what
   //   lets the robot go on: counting them too, corridor_multi reached its goal in 13 instead of
   //   18 of 20 runs with full perception.
-  // - Into the lane of anyone coming closer: ahead of them, the way back crosses the line they
-  //   walk, or ends within fallback_lane of it and more than fallback_lane_tolerance nearer to
-  //   it than the robot stands. By the corridor's wall the way back was the side step the robot
+  // - Into the lane of anyone coming closer: ahead of them, the way back ends on the other side
+  //   of the line they walk than the robot stands (it crossed it), or within fallback_lane of
+  //   it and more than fallback_lane_tolerance nearer to it than the robot stands. By the corridor's wall the way back was the side step the robot
   //   had come by, and it led to the centre line in front of three oncoming people
   //   (corridor_multi, truth perception, bench seed 19: 0.30 m). The tolerance lets a way back
   //   along the wall through someone's heading drift.
@@ -183,7 +183,7 @@ void AvoidancePointSelector::fall_back(const LocalCostmap& costmap, const Potent
         return along.x() * e.y() - along.y() * e.x();
       };
       const double from_robot = offset(robot), from_end = offset(end);
-      if (from_robot * from_end < 0.0) return true;  // across their line
+      if (from_robot * from_end < 0.0) return true;  // ends across their line
       const double lateral = std::abs(from_end);
       if (lateral >= config_.fallback_lane) continue;
       if (lateral < std::abs(from_robot) - config_.fallback_lane_tolerance) return true;  // into their lane

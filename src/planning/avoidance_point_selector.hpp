@@ -84,10 +84,10 @@ struct AvoidancePointConfig {
   double fallback_speed = 0.8;      ///< m/s
   double fallback_horizon = 5.0;    ///< s
   /// The way back counts as leading into the path of someone coming closer when, ahead of
-  /// them, it crosses the line they walk, or its end lies within this of that line and either
-  /// more than fallback_lane_tolerance nearer to it than the robot stands or, for someone
-  /// catching up from behind (walking the way the robot faces), nearer to them than the robot
-  /// is: the Go1's 0.15 m half width side-on, a 0.25 m person and 0.2 m
+  /// them, its end lies across the line they walk from the robot, or within this of that line
+  /// and either more than fallback_lane_tolerance nearer to it than the robot stands or, for
+  /// someone catching up from behind (walking the way the robot faces), nearer to them than the
+  /// robot is: the Go1's 0.15 m half width side-on, a 0.25 m person and 0.2 m
   /// (AvoidanceGoalConfig::min_side_clearance).
   double fallback_lane = 0.6;       ///< m
   /// A heading estimate a few degrees off tilts someone's line toward a way back that runs
@@ -117,7 +117,7 @@ struct AvoidancePointConfig {
     v("fallback_lane", fallback_lane,
       "the way back is not taken when it ends within this of the path ahead of someone coming closer and either "
       "nearer to that path than the robot (by fallback_lane_tolerance) or, if they catch up from behind, nearer to "
-      "them; nor when it crosses that path, m");
+      "them; nor when it ends across that path from the robot, m");
     v("fallback_lane_tolerance", fallback_lane_tolerance,
       "how much nearer to someone's path than the robot the way back may end before it counts as leading into it, m");
     v("seed", seed, "seed of the sampler (each call starts from it)");
