@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/segment.hpp"
+#include "prediction/along_walls.hpp"
 #include "prediction/predicted_person.hpp"
 
 namespace stepaside::pipeline {
@@ -83,6 +84,8 @@ void validate(const PipelineConfig& c) {
   require_positive(c.came_from_length, "came_from_length");
   require_positive(c.local_goal_distance, "local_goal_distance");
   validate(c.resume);
+  planning::validate(c.avoidance_heading);
+  prediction::validate(c.along_walls);
 }
 
 Pipeline::Pipeline(const PipelineConfig& config, const OccupancyGrid* known_map)
@@ -241,8 +244,11 @@ void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const predic
   request.people = people;
   planning::AvoidanceChoice choice = selector_.select(local_costmap_, field_, request);
   previous_avoidance_point_ = choice.point;
-  // The robot walks there without turning: backward or sideways is free (section IV-C).
-  input.avoidance_point = Pose2(choice.point, robot.yaw);
+  // The robot walks there without turning round: backward or sideways is free (section IV-C).
+  // It only squares up with the wall it stands beside (avoidance_heading.hpp).
+  input.avoidance_point = Pose2(choice.point, planning::avoidance_heading(choice.point, robot.yaw,
+                                                                          local_costmap_.static_field(),
+                                                                          config_.avoidance_heading));
   diagnostics_.field_goal = field_.goal();
   diagnostics_.avoidance = std::move(choice);
 }
@@ -405,7 +411,15 @@ Command Pipeline::step(Time t) {
   stage = Clock::now();
   const bool avoid = proactive_ && (input.risk || behavior_.state() == behavior::State::kAvoiding);
   std::vector<prediction::PredictedPerson> people;
-  if (avoid) people = prediction::predicted_people(predictor_, ids, t);
+  if (avoid) {
+    people = prediction::predicted_people(predictor_, ids, t);
+    // People beside a wall of the known map, still some way off, keep walking along it
+    // (along_walls.hpp). The known map reaches as far ahead as the robot chooses its side; the
+    // local map does not.
+    if (global_planner_)
+      people = prediction::along_walls(people, robot.t, global_planner_->costmap().distance_field(),
+                                      config_.along_walls);
+  }
   local_costmap_.update(robot.t, known_map_ ? &*known_map_ : nullptr, perception_->static_points(), people);
   if (avoid) {
     select_avoidance_point(robot, people, input);

@@ -7,12 +7,14 @@
 #include "lio/lio_config.hpp"
 #include "perception/dynamic_object_detector.hpp"
 #include "perception/tracker.hpp"
+#include "planning/avoidance_heading.hpp"
 #include "planning/avoidance_point_selector.hpp"
 #include "planning/global_planner.hpp"
 #include "planning/local_costmap.hpp"
 #include "planning/orca_config.hpp"
 #include "planning/potential_field.hpp"
 #include "planning/teb_config.hpp"
+#include "prediction/along_walls.hpp"
 #include "prediction/conflict_risk.hpp"
 #include "prediction/predictor.hpp"
 #include "pipeline/resume_courses.hpp"
@@ -55,9 +57,11 @@ struct PipelineConfig {
   perception::TrackerConfig tracking;
   prediction::PredictorConfig prediction;
   prediction::ConflictRiskConfig risk;
+  prediction::AlongWallsConfig along_walls;
   planning::LocalCostmapConfig costmap;
   planning::PotentialFieldConfig potential_field;
   planning::AvoidancePointConfig avoidance_point;
+  planning::AvoidanceHeadingConfig avoidance_heading;
   planning::GlobalPlannerConfig global_planner;
   planning::TebConfig teb;
   planning::OrcaConfig orca;
@@ -88,9 +92,11 @@ struct PipelineConfig {
     v("tracking", tracking, "full perception: clusters to tracks (equation 4)");
     v("prediction", prediction, "per-person EKF and horizon");
     v("risk", risk, "conflict risk test");
+    v("along_walls", along_walls, "the avoidance stage's prior that people beside a wall of the known map walk along it");
     v("costmap", costmap, "fused local map");
     v("potential_field", potential_field, "potential field, equations 5-7");
     v("avoidance_point", avoidance_point, "avoidance-point sampling and Q(x), equation 8");
+    v("avoidance_heading", avoidance_heading, "the heading the robot takes at the avoidance point");
     v("global_planner", global_planner, "A* on the known map");
     v("teb", teb, "Timed Elastic Band local planner (its limits also bound the orca strategy)");
     v("orca", orca, "ORCA, the orca strategy's local planner");
