@@ -1,5 +1,6 @@
 #include "prediction/along_walls.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
