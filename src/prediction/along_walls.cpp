@@ -23,7 +23,7 @@ std::vector<PredictedPerson> along_walls(std::span<const PredictedPerson> people
   std::vector<PredictedPerson> out(people.begin(), people.end());
   if (config.max_angle <= 0.0) return out;
   // Headings tried: max_angle / kSteps apart on either side of the estimate (1 mrad with the
-  // defaults, 7 mm of lateral offset over lookahead).
+  // defaults, 5 mm of lateral offset over lookahead).
   constexpr int kSteps = 60;
   const int samples = std::max(1, static_cast<int>(std::ceil(config.lookahead)));
   for (PredictedPerson& person : out) {
