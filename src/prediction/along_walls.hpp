@@ -1,11 +1,11 @@
 #pragma once
 // A prior on where people walk: someone walking nearly parallel to a wall keeps walking parallel
-// to it. A constant-velocity prediction carries the heading estimate's error out along the path:
-// with full perception a corridor walker's heading is off by 0.02-0.05 rad, and 7 m ahead, where
-// the robot chooses the side to step to, that puts their predicted line 0.15-0.35 m from where
-// they walk. It once put a walker 0.19 m right of the centre line on the centre line, and the
-// robot stepped to the narrow side of the 2.2 m corridor, 0.25 m from their path
-// (non_yielding, full perception, bench seed 11; docs/prediction.md).
+// to it. A constant-velocity prediction carries the heading estimate's error out along the path.
+// With full perception, a walker 0.19 m off the corridor's centre line (on the robot's right,
+// non_yielding, bench seed 11) had their heading estimated 0-0.04 rad off, 0.025 rad (1.5
+// degrees) when the robot chose its side 7 m ahead of them: that put their predicted line on the
+// centre line there. The robot stepped to the narrow side of the 2.2 m corridor and passed them
+// at 0.25 m (docs/prediction.md).
 //
 // The rule, per person: among headings within max_angle of their estimated one, find the one along
 // which their distance to the nearest wall changes least over lookahead (sampled every metre),
@@ -26,8 +26,8 @@
 namespace stepaside::prediction {
 
 struct AlongWallsConfig {
-  /// Largest heading correction, rad. Twice the heading error full perception has on a corridor
-  /// walker (above), and a person who means to cross a corridor turns by more. 0: off.
+  /// Largest heading correction, rad: above the 0-0.04 rad of heading error in that run, below
+  /// the turn of someone who means to cross a corridor. 0: off.
   double max_angle = 0.06;
   /// A person counts as beside a wall within this distance of it, m (a 2.2 m corridor's
   /// centre line is 1.1 m from both).
@@ -35,7 +35,9 @@ struct AlongWallsConfig {
   /// How far ahead the wall's direction is measured, m.
   double lookahead = 5.0;
   /// Mean change of the distance to the wall along the chosen heading that still counts as
-  /// parallel, m: a tenth of a 0.05 m cell per metre and the distance field's interpolation.
+  /// parallel, m. Over a 5 m lookahead a heading 0.007 rad off a straight wall gives 0.02 m, and
+  /// the headings tried are 1 mrad apart, so this passes only a wall that stays straight (to
+  /// within a fraction of a cell) over the lookahead.
   double tolerance = 0.02;
   /// People slower than this have no heading to correct, m/s.
   double min_speed = 0.2;
