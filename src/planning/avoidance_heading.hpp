@@ -25,7 +25,7 @@ struct AvoidanceHeadingConfig {
   /// Largest turn (rad) that squaring up with a wall may take: the 0.04-0.14 rad above and a
   /// margin. 0 keeps the heading the robot has.
   double max_turn = 0.15;
-  /// A wall counts as beside x* within this of it, m: the walls' barrier holds x* 0.265 m from
+  /// A wall counts as beside x* within this of it, m: the walls' barrier holds x* 0.229 m from
   /// them (PotentialFieldConfig), and a step aside that stops short still stands beside them.
   double reach = 0.6;
 

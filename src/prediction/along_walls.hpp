@@ -26,9 +26,11 @@
 namespace stepaside::prediction {
 
 struct AlongWallsConfig {
-  /// Largest heading correction, rad: above the 0-0.04 rad of heading error in that run, below
-  /// the turn of someone who means to cross a corridor. 0: off.
-  double max_angle = 0.06;
+  /// Largest heading correction, rad: above the 0-0.04 rad of heading error in that run and the
+  /// 0.067 rad of non_yielding seed 4 (full perception; 0.06 until 2026-12-17, and the robot
+  /// stepped to the walker's side there), below the turn of someone who means to cross a
+  /// corridor. 0: off.
+  double max_angle = 0.08;
   /// A person counts as beside a wall within this distance of it, m (a 2.2 m corridor's
   /// centre line is 1.1 m from both).
   double reach = 2.0;

@@ -201,12 +201,12 @@ TEST(AvoidanceScene, ByTheCorridorWallTheRobotHoldsItsPlaceAsAPersonSwervesAway)
 }
 
 TEST(AvoidanceScene, NoFreeSpaceFallsBackAndSaysSo) {
-  // A 0.5 m wide slot along x: no cell is far enough from the walls for the Go1 (0.28 m), and
-  // the way out of the people's way can only run along it.
+  // A 0.4 m wide slot along x: no cell is far enough from the walls for the Go1 (0.229 m from
+  // their cell centres), and the way out of the people's way can only run along it.
   Scene scene;
   scene.known = test::open_map(-10.0, -10.0, 10.0, 10.0, 0.05);
   test::fill(scene.known, -10.0, -10.0, 10.0, 10.0);
-  test::fill(scene.known, -5.0, -0.25, 5.0, 0.25, OccupancyGrid::kFree);
+  test::fill(scene.known, -5.0, -0.2, 5.0, 0.2, OccupancyGrid::kFree);
   scene.people = {{1, {2.0, 0.0}, {-1.0, 0.0}}};
   scene.came_from = {{-3.0, 0.0}, {-1.0, 0.0}, {-0.5, 0.0}};
   const AvoidanceChoice back = scene.run();
@@ -395,7 +395,7 @@ TEST(AvoidanceScene, RrtTreeReachesAroundACornerWhereStraightLinesCannot) {
   const AvoidanceChoice tree = AvoidancePointSelector(tree_config).select(scene.costmap, scene.field, request);
   expect_reachable(scene, tree);
   EXPECT_GT(tree.point.y(), 1.5) << tree.message;
-  EXPECT_LT(std::abs(tree.point.x()), 0.45);
+  EXPECT_LT(std::abs(tree.point.x()), 0.8 - 0.2) << "up the northern leg, clear of its walls";
   EXPECT_GE(tree.path.size(), 3u) << "the branch bends";
   EXPECT_GT(tree.candidates[tree.best].distance, (tree.point - scene.robot).norm() + 0.1);
 }

@@ -26,13 +26,13 @@ TEST(PotentialField, FollowsEquationsFiveToSeven) {
   EXPECT_NEAR(field.repulsive(field.min_clearance()), 90.0, 1e-6);
   EXPECT_GT(field.min_clearance(), 0.36);
   EXPECT_LT(field.min_clearance(), 0.42);
-  // Walls reach only d0_static = 0.28 m, and their iso-line leaves the Go1's 0.15 m half width
-  // plus a margin.
+  // Walls reach only d0_static = 0.24 m from their cell centres, and their iso-line leaves the
+  // Go1's 0.15 m half width, the half cell to the wall's face and a few centimetres.
   EXPECT_EQ(field.repulsive_static(0.4), 0.0);
   EXPECT_GT(field.repulsive(0.4), 0.0);
   EXPECT_NEAR(field.repulsive_static(field.min_static_clearance()), 90.0, 1e-6);
-  EXPECT_GT(field.min_static_clearance(), 0.15 + 0.1);
-  EXPECT_LT(field.min_static_clearance(), 0.32);
+  EXPECT_GT(field.min_static_clearance(), 0.15 + 0.025 + 0.04);
+  EXPECT_LT(field.min_static_clearance(), 0.15 + 0.025 + 0.07);
 
   // A wall at x >= 2 and the goal given at (-1, 1): U = U_att + U_rep on each cell (equation 5).
   OccupancyGrid known = test::open_map(-10.0, -10.0, 10.0, 10.0);
@@ -42,7 +42,7 @@ TEST(PotentialField, FollowsEquationsFiveToSeven) {
   field.compute(costmap, Eigen::Vector2d(-1.0, 1.0));
   EXPECT_EQ(field.goal().rule, GoalRule::kGiven);
   const Eigen::Vector2d x(1.025, 0.025);  // a cell centre ~1 m from the wall
-  const Eigen::Vector2d near_wall(1.775, 0.025);  // 0.25 m from the wall's nearest cell centre
+  const Eigen::Vector2d near_wall(1.825, 0.025);  // 0.2 m from the wall's nearest cell centre
   const double d = costmap.static_field().distance(near_wall);
   EXPECT_NEAR(field.value(near_wall),
               0.5 * 1.0 * (near_wall - Eigen::Vector2d(-1.0, 1.0)).squaredNorm() + field.repulsive_static(d), 1e-3);
@@ -176,12 +176,13 @@ TEST_F(GoalRuleTest, ARobotAlreadyByTheWallStaysThereInsteadOfRetreating) {
   test::fill(known, -10.0, -10.0, 10.0, -1.1);
   test::fill(known, -10.0, 1.1, 10.0, 10.0);
   const std::vector<PredictedPerson> people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
-  costmap_.update({0.0, -0.855}, &known, {}, people);
-  ASSERT_GT(field_.repulsive_static(costmap_.static_field().distance({0.0, -0.855})), field_.config().goal.max_potential);
+  // 0.205 m from the wall's face: about where the TEB holds the Go1 side-on.
+  costmap_.update({0.0, -0.895}, &known, {}, people);
+  ASSERT_GT(field_.repulsive_static(costmap_.static_field().distance({0.0, -0.895})), field_.config().goal.max_potential);
   field_.compute(costmap_, people);
   EXPECT_EQ(field_.goal().rule, GoalRule::kSideAsRoomAllows) << to_string(field_.goal().rule);
   EXPECT_LT(field_.goal().position.y(), -0.7);
-  EXPECT_GE(field_.goal().position.y(), -0.855 - 1e-9);
+  EXPECT_GE(field_.goal().position.y(), -0.895 - 1e-9);
 }
 
 TEST_F(GoalRuleTest, AnEncounterKeepsItsSideWhenOnlyAShorterStepFitsThere) {
