@@ -23,18 +23,18 @@
 // 0.39 m: the Go1's 0.36 m circumscribed radius plus about half a cell, so the robot fits beside
 // a footprint at any heading. The static barrier is zero beyond 0.24 m and reaches the
 // threshold at d_s = 0.229 m (d_s measures to the wall's cell centres, half a 0.05 m cell inside
-// its face), just beyond the 0.2285 m from them at which the local planner holds the robot's
-// centre side-on (TebConfig's footprint circles): the Go1's side 0.054 m from the wall's face.
-// The robot avoids without turning (section IV-C; the local planner's footprint check keeps it
-// off the wall at other headings), and equation 8 puts x* where the barrier begins, as near the
-// wall as the robot fits. How near decides a passing person's room in a 2.2 m corridor: 1.1 m
-// less the robot's 0.3 m, a 0.25 m person on the centre line and the wall gap leave 0.5 m of
-// clearance only for a gap under 0.05 m. With the barrier from 0.36 m (threshold 0.28 m, until
+// its face): the Go1's side 0.054 m from the wall's face, side-on. The robot avoids without
+// turning (section IV-C; the local planner's footprint check keeps it off the wall at other
+// headings), and equation 8 puts x* where the barrier begins, as near the wall as the robot
+// fits; the local planner's band ends there (its hold of 0.26 m from the cell centres shapes
+// only the way). How near decides a passing person's room in a 2.2 m corridor: 1.1 m less the
+// robot's 0.3 m, a 0.25 m person on the centre line and the wall gap leave 0.5 m of clearance
+// only for a gap under 0.05 m. With the barrier from 0.36 m (threshold 0.28 m, until
 // 2026-12-17) the robot's side stayed 0.2-0.34 m from the wall while the person passed; from
 // 0.28 m (threshold 0.265 m, until 98dc836) it stood 0.06-0.1 m from it, and 70 of 80 corridor
 // runs kept 0.5 m from the people with truth perception (62 with full); from 0.24 m it stands
 // 0.02-0.04 m from it (the base's lag carries it a few centimetres past x* as it stops, within
-// the goal tolerance), and 79 (74) of 80 runs keep 0.5 m (docs/planning.md). alpha keeps U_att well under the threshold across
+// the goal tolerance), and 77 (73) of 80 runs keep 0.5 m (docs/planning.md). alpha keeps U_att well under the threshold across
 // the grid (1/2 alpha (7 m)^2 = 25 at the far corner), so only obstacles make cells infeasible.
 
 #include <Eigen/Core>

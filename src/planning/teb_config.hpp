@@ -64,27 +64,22 @@ struct TebConfig {
   bool start_from_command = true;
 
   // Static obstacles, with the robot as a row of circles on its body axis (teb_obstacle_term.hpp),
-  // each distance from the circles' surface (TEB). The Go1's 0.65 x 0.30 m trunk in five circles
-  // of radius 0.163 m, which stick out 0.013 m beyond its sides. With TEB's two (0.22 m, 0.07 m
+  // each distance from the circles' surface (TEB). The Go1's 0.65 x 0.30 m trunk in four circles
+  // of radius 0.17 m, which stick out 0.02 m beyond its sides. With TEB's two (0.22 m, 0.07 m
   // beyond the sides) the band, held min_obstacle_dist + penalty_epsilon from a wall, kept the
   // robot's side 0.16 m from it, and in the 2.2 m corridor that came off the passing person's
-  // clearance (docs/planning.md); four (0.17 m, 0.02 m) until 2026-12-17.
+  // clearance (docs/planning.md).
   double footprint_length = 0.65;  ///< m
   double footprint_width = 0.30;   ///< m
-  int footprint_circles = 5;
-  /// The field measures to the wall's cell centres, half a 0.05 m cell inside its face, and the
-  /// band keeps penalty_epsilon more than this: it holds the circles 0.065 m from the cell
-  /// centres and the trunk's side 0.054 m from the face, where the avoidance point stands aside
-  /// (PotentialFieldConfig::d0_static). What keeps the robot off the wall is
-  /// feasibility_min_obstacle_dist. With 0.04 m (until 2026-12-17) the band held the side
-  /// 0.085 m from the wall, and a person passing the robot in the 2.2 m corridor had that much
-  /// less room.
-  double min_obstacle_dist = 0.015;
-  /// TEB 0.6 m for its point robot. Here the band's hold (min_obstacle_dist + penalty_epsilon):
-  /// in the 2.2 m corridor a wider band held the robot 0.1 m further from the wall than the
-  /// avoidance point, and that 0.1 m came off the passing person's clearance (corridor_single,
-  /// bench seeds 1-4: min clearance 0.41-0.51 m with 0.18 m here, 0.44-0.56 m with 0.08 m).
-  double inflation_dist = 0.065;
+  int footprint_circles = 4;
+  /// Half a 0.05 m map cell (the field measures to cell centres) and 1.5 cm; the band keeps
+  /// penalty_epsilon more.
+  double min_obstacle_dist = 0.04;
+  /// TEB 0.6 m for its point robot. Here 0.04 m beyond min_obstacle_dist: in the 2.2 m corridor
+  /// a wider band held the robot 0.1 m further from the wall than the avoidance point, and that
+  /// 0.1 m came off the passing person's clearance (corridor_single, bench seeds 1-4: min
+  /// clearance 0.41-0.51 m with 0.18 m here, 0.44-0.56 m with 0.08 m; no wall contact in the suite).
+  double inflation_dist = 0.08;
 
   // People (TEB's dynamic obstacles, at each pose's own time stamp along the band).
   /// Robot centre to person centre: the Go1's 0.36 m plus a 0.25 m body and 0.09 m of margin.
@@ -166,8 +161,9 @@ struct TebConfig {
   /// The first poses checked against the costmap before a band is used (TEB).
   int feasibility_check_no_poses = 5;
   /// A checked pose's footprint circles must be this far from static obstacles, or, for a robot
-  /// that already stands closer, come no closer than it is: 0.025 m from a wall's face, the
-  /// trunk's sides 0.038 m from it.
+  /// that already stands closer, come no closer than it is. 0.22 m from the circles' centres, as
+  /// TEB's two circles' radius was: the four stick out 0.02 m beyond the trunk's sides, and with
+  /// 0.05 m more its sides stay clear of a wall whose cell centre lies half a cell inside it.
   double feasibility_min_obstacle_dist = 0.05;
   /// ... and this far from each predicted person (robot radius plus a person's body).
   double feasibility_min_person_dist = 0.6;

@@ -8,7 +8,7 @@
 // The robot is a row of equal circles on its body axis (teb_local_planner's "two_circles"
 // footprint generalised to n): n circles, each covering a 1/n slice of the trunk's length and
 // its whole width. For the Go1's 0.65 m x 0.30 m trunk, two circles have radius 0.22 m and stick
-// out 0.07 m beyond its sides; five (the default) have 0.163 m and stick out 0.013 m. Every distance is from the
+// out 0.07 m beyond its sides; four have 0.17 m and stick out 0.02 m. Every distance is from the
 // circles' surface, as in TEB. A single circle round the whole trunk (radius 0.36 m) would keep
 // the robot's centre 0.4 m from a wall, twice its half width, and in a 2.2 m corridor leave the
 // person barely more room than a robot in the middle would.

@@ -176,7 +176,7 @@ TEST_F(GoalRuleTest, ARobotAlreadyByTheWallStaysThereInsteadOfRetreating) {
   test::fill(known, -10.0, -10.0, 10.0, -1.1);
   test::fill(known, -10.0, 1.1, 10.0, 10.0);
   const std::vector<PredictedPerson> people = {{1, {8.0, 0.0}, {-1.3, 0.0}}};
-  // 0.205 m from the wall's face: about where the TEB holds the Go1 side-on.
+  // 0.205 m from the wall's face, side-on: the avoidance point's place by a wall (0.204 m).
   costmap_.update({0.0, -0.895}, &known, {}, people);
   ASSERT_GT(field_.repulsive_static(costmap_.static_field().distance({0.0, -0.895})), field_.config().goal.max_potential);
   field_.compute(costmap_, people);
