@@ -31,9 +31,9 @@
 // robot's 0.3 m, a 0.25 m person on the centre line and the wall gap leave 0.5 m of clearance
 // only for a gap under 0.05 m. With the barrier from 0.36 m (threshold 0.28 m, until
 // 2026-12-17) the robot's side stayed 0.2-0.34 m from the wall while the person passed; from
-// 0.28 m (threshold 0.265 m, until 98dc836) it stood 0.06-0.1 m from it, and 70 of 80 corridor
+// 0.28 m (threshold 0.265 m, before 78a23b3) it stood 0.06-0.1 m from it, and 70 of 80 corridor
 // runs kept 0.5 m from the people with truth perception (62 with full); from 0.24 m it stands
-// 0.02-0.04 m from it (the base's lag carries it a few centimetres past x* as it stops, within
+// 0.015-0.05 m from it (the base's lag carries it a few centimetres past x* as it stops, within
 // the goal tolerance), and 77 (73) of 80 runs keep 0.5 m (docs/planning.md). alpha keeps U_att well under the threshold across
 // the grid (1/2 alpha (7 m)^2 = 25 at the far corner), so only obstacles make cells infeasible.
 
