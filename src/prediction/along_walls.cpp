@@ -22,8 +22,8 @@ std::vector<PredictedPerson> along_walls(std::span<const PredictedPerson> people
                                          const DistanceField& walls, const AlongWallsConfig& config) {
   std::vector<PredictedPerson> out(people.begin(), people.end());
   if (config.max_angle <= 0.0) return out;
-  // Headings tried: max_angle / kSteps apart on either side of the estimate (1 mrad with the
-  // defaults, 5 mm of lateral offset over lookahead).
+  // Headings tried: max_angle / kSteps apart on either side of the estimate (1.3 mrad with the
+  // defaults, 6.7 mm of lateral offset over lookahead).
   constexpr int kSteps = 60;
   const int samples = std::max(1, static_cast<int>(std::ceil(config.lookahead)));
   for (PredictedPerson& person : out) {

@@ -38,7 +38,7 @@ struct AlongWallsConfig {
   double lookahead = 5.0;
   /// Mean change of the distance to the wall along the chosen heading that still counts as
   /// parallel, m. Over a 5 m lookahead a heading 0.007 rad off a straight wall gives 0.02 m, and
-  /// the headings tried are 1 mrad apart, so this passes only a wall that stays straight (to
+  /// the headings tried are 1.3 mrad apart, so this passes only a wall that stays straight (to
   /// within a fraction of a cell) over the lookahead.
   double tolerance = 0.02;
   /// People slower than this have no heading to correct, m/s.
