@@ -233,7 +233,7 @@ void Pipeline::record_came_from(const Pose2& robot) {
 
 void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                                       behavior::BehaviorInput& input) {
-  field_.compute(local_costmap_, people, previous_field_goal_);
+  field_.compute(local_costmap_, people, previous_field_goal_, previous_avoidance_point_);
   previous_field_goal_ = planning::previous_for_next_cycle(previous_field_goal_, field_.goal());
   planning::AvoidanceRequest request;
   request.robot = robot.t;

@@ -20,9 +20,11 @@ PotentialField::PotentialField(const PotentialFieldConfig& c) : config_(c) {
   if (!finite_at_least(g.goal_clearance, 0.0) || !finite_at_least(g.retreat_distance, 0.0) ||
       !finite_at_least(g.blocked_retreat_distance, 0.0) || !finite_at_least(g.min_speed, 0.0) ||
       !finite_at_least(g.side_tie, 0.0) || !finite_at_least(g.min_side_clearance, 0.0) ||
-      !finite_at_least(g.max_potential, 0.0) || !finite_at_least(g.path_horizon, 0.0) || g.side_switch_cycles < 0)
+      !finite_at_least(g.max_potential, 0.0) || !finite_at_least(g.path_horizon, 0.0) || g.side_switch_cycles < 0 ||
+      g.side_follow_cycles < 1)
     throw std::invalid_argument(
-        "potential field: the goal's distances, speed and max_potential must be finite and >= 0, side_switch_cycles >= 0");
+        "potential field: the goal's distances, speed and max_potential must be finite and >= 0, side_switch_cycles >= 0, "
+        "side_follow_cycles >= 1");
 }
 
 double PotentialField::min_clearance(double beta, double d0) const {
@@ -108,7 +110,8 @@ void PotentialField::add_attractive() {
 }
 
 void PotentialField::compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people,
-                             const std::optional<AvoidanceGoal>& previous_goal) {
+                             const std::optional<AvoidanceGoal>& previous_goal,
+                             const std::optional<Eigen::Vector2d>& previous_point) {
   compute_repulsive(costmap);
   // values_ holds U_rep alone here, which is what reachability is judged on.
   const Eigen::Vector2d robot = costmap.robot_position();
@@ -116,7 +119,7 @@ void PotentialField::compute(const LocalCostmap& costmap, std::span<const predic
     return feasible(x) && repulsive_static(costmap.static_field().distance(x)) <= config_.goal.max_potential &&
            path_feasible(robot, x);
   };
-  goal_ = place_avoidance_goal(robot, people, config_.goal, reachable, previous_goal);
+  goal_ = place_avoidance_goal(robot, people, config_.goal, reachable, previous_goal, previous_point);
   add_attractive();
 }
 

@@ -80,12 +80,13 @@ class PotentialField {
   explicit PotentialField(const PotentialFieldConfig& config = {});
 
   /// Places x_g from the people around the costmap's robot position (potential_field_goal.hpp;
-  /// `previous_goal` is the last cycle's x_g of the same encounter, which keeps the side) and
-  /// computes U on every cell of the costmap. The goal is reachable when it is feasible, the
-  /// static obstacles' U_rep there is at most goal.max_potential, and it is path_feasible() from
-  /// the robot under U_rep alone.
+  /// `previous_goal` is the last cycle's x_g of the same encounter, which keeps the side, and
+  /// `previous_point` the avoidance point chosen for it) and computes U on every cell of the
+  /// costmap. The goal is reachable when it is feasible, the static obstacles' U_rep there is at
+  /// most goal.max_potential, and it is path_feasible() from the robot under U_rep alone.
   void compute(const LocalCostmap& costmap, std::span<const prediction::PredictedPerson> people,
-               const std::optional<AvoidanceGoal>& previous_goal = std::nullopt);
+               const std::optional<AvoidanceGoal>& previous_goal = std::nullopt,
+               const std::optional<Eigen::Vector2d>& previous_point = std::nullopt);
   /// The same with x_g given (the robot's navigation target, a fallback point); throws
   /// std::invalid_argument if it is not finite.
   void compute(const LocalCostmap& costmap, const Eigen::Vector2d& goal);

@@ -42,7 +42,8 @@ struct PathAhead {
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
                                    const std::function<bool(const Eigen::Vector2d&)>& reachable,
-                                   const std::optional<AvoidanceGoal>& previous) {
+                                   const std::optional<AvoidanceGoal>& previous,
+                                   const std::optional<Eigen::Vector2d>& previous_point) {
   // Weighted sums of each person's offset, split into the part across their path (which a
   // shortened side step scales) and the part along it, for the three variants: beside, mirror
   // side, retreat.
@@ -114,9 +115,29 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     if (!keep_place) return lateral;
     return lateral + (anchor - lateral).dot(direction) * direction;
   };
-  // The side tried first: the one the robot is on, or the one of the previous goal.
+  // x* chosen for the previous goal on the other side of the nearest person's path line: for
+  // side_follow_cycles in a row, and the side step follows it.
+  const auto offset_from_nearest = [&](const Eigen::Vector2d& x) {
+    return nearest ? (x - nearest->from).dot(Eigen::Vector2d(-nearest->along.y(), nearest->along.x())) : 0.0;
+  };
+  int other_side_cycles = 0;
+  if (anchored && nearest && previous_point && previous_point->allFinite()) {
+    const double point_offset = offset_from_nearest(*previous_point);
+    if (offset_from_nearest(anchor) * point_offset < 0.0 && std::abs(point_offset) > config.side_tie)
+      other_side_cycles = previous->other_side_cycles + 1;
+  }
+  const bool follow_point = other_side_cycles >= config.side_follow_cycles;
+  // The count goes on while the goal stays on the anchor's side.
+  const auto counted = [&](AvoidanceGoal goal) {
+    if (!follow_point && offset_from_nearest(goal.position) * offset_from_nearest(anchor) > 0.0)
+      goal.other_side_cycles = other_side_cycles;
+    return goal;
+  };
+  // The side tried first: the one the robot is on, or the one of the previous goal (of x*
+  // when the side step follows it).
+  const Eigen::Vector2d side_of = follow_point ? *previous_point : anchor;
   int first = 0;
-  if (anchored && (goal_of(1, 1.0, true) - anchor).squaredNorm() < (goal_of(0, 1.0, true) - anchor).squaredNorm())
+  if (anchored && (goal_of(1, 1.0, true) - side_of).squaredNorm() < (goal_of(0, 1.0, true) - side_of).squaredNorm())
     first = 1;
   const auto rule_of = [](int variant) { return variant == 0 ? GoalRule::kBeside : GoalRule::kMirrorSide; };
   // The longest reachable shortened side step on one side, if it clears every person's path
@@ -154,17 +175,19 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     for (const int variant : {first, 1 - first}) {
       for (const bool keep_place : {true, false}) {
         if (const Eigen::Vector2d goal = goal_of(variant, 1.0, keep_place); reachable(goal))
-          return {goal, rule_of(variant)};
+          return counted({goal, rule_of(variant)});
         if (const std::optional<Shortened> step = shortened(variant, keep_place))
-          return {step->goal, GoalRule::kSideAsRoomAllows};
+          return counted({step->goal, GoalRule::kSideAsRoomAllows});
       }
       // The encounter's side is out of reach: keep its goal for a few cycles before giving it
-      // up, since its reach flickers with the person's estimated heading.
-      if (variant == first && previous->held_cycles + 1 < config.side_switch_cycles) {
+      // up, since its reach flickers with the person's estimated heading (unless the side was
+      // x*'s, which the previous goal is not on).
+      if (variant == first && !follow_point && previous->held_cycles + 1 < config.side_switch_cycles) {
         AvoidanceGoal held{previous->position, previous->rule, previous->held_cycles + 1};
+        held.other_side_cycles = other_side_cycles;
         if (nearest) {
           const Eigen::Vector2d left(-nearest->along.y(), nearest->along.x());
-          const double offset = (held.position - nearest->from).dot(left);
+          const double offset = offset_from_nearest(held.position);
           if (std::abs(offset) > 1e-6)
             held.held_side = HalfPlane{nearest->from, offset > 0.0 ? left : Eigen::Vector2d(-left)};
         }

@@ -27,7 +27,9 @@
 // robot each cycle, the step back would recede as the robot walks to it), unless that place is out
 // of reach, when the same side is tried again straight out from where the robot stands; a side
 // out of reach is given up only after side_switch_cycles cycles in a row (the previous goal is
-// kept until then), as its reach flickers with the person's estimated heading. Only when
+// kept until then), as its reach flickers with the person's estimated heading; and the side
+// follows the avoidance point x* chosen for the previous goal once x* has lain across the
+// nearest oncoming person's path line for side_follow_cycles cycles in a row. Only when
 // no side has that much room (a corridor too narrow to step aside) does the goal become a pure
 // retreat of blocked_retreat_distance along the people's mean direction, and if nothing is
 // reachable the robot's own position, so that the repulsive field alone shapes the choice.
@@ -78,6 +80,15 @@ struct AvoidanceGoalConfig {
   /// in 19 of 20 corridor_single runs (bench seeds 1-20; 31 with the hold). 5: half a second
   /// at 10 Hz.
   int side_switch_cycles = 5;
+  /// Control cycles in a row that the avoidance point x* chosen for a side step must lie on
+  /// the other side of the nearest oncoming person's path line (by more than side_tie) before
+  /// the side step follows it there. Equation 8 weighs every feasible place, and when a person
+  /// drifts toward the robot's side x* crosses over first: with x_g left behind, the robot was
+  /// commanded to one side and then back to the other. In corridor_overtaking (full perception,
+  /// bench seed 20) x* went right while x_g held the left, came back with x_g, and went right
+  /// again; the robot stood on the centre line for a second and a half, and the person passed it
+  /// at 0.34 m. 2: one cycle of x* across may be a flicker of feasibility.
+  int side_follow_cycles = 2;
 
   template <class V>
   void visit(V& v) {
@@ -94,6 +105,8 @@ struct AvoidanceGoalConfig {
     v("max_potential", max_potential, "the goal lies where the static obstacles' U_rep is at most this");
     v("side_switch_cycles", side_switch_cycles,
       "cycles in a row the previous side step must be out of reach before the encounter gives up its side");
+    v("side_follow_cycles", side_follow_cycles,
+      "cycles in a row the avoidance point must lie across the nearest oncoming path before the side step follows it");
   }
 };
 
@@ -117,17 +130,22 @@ struct AvoidanceGoal {
   /// While held: the side of the nearest oncoming person's path line that x_g lies on (none
   /// without an oncoming person). The avoidance point selector keeps x* there.
   std::optional<HalfPlane> held_side = std::nullopt;
+  /// Cycles in a row the avoidance point x* chosen for this side step lay on the other side of
+  /// the nearest oncoming person's path line (AvoidanceGoalConfig::side_follow_cycles).
+  int other_side_cycles = 0;
 };
 
 /// Places x_g by the rule of the file comment. `reachable(x)` says whether the robot can go
 /// straight from robot to x; `previous` is the last cycle's goal of the same encounter, if any
 /// (a side step keeps its side and its place along the motion; a retreat or no goal keeps
-/// nothing).
+/// nothing); `previous_point` is the avoidance point x* chosen last cycle for `previous`, whose
+/// side the side step follows after side_follow_cycles.
 /// People that are not finite are ignored.
 AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const prediction::PredictedPerson> people,
                                    const AvoidanceGoalConfig& config,
                                    const std::function<bool(const Eigen::Vector2d&)>& reachable,
-                                   const std::optional<AvoidanceGoal>& previous = std::nullopt);
+                                   const std::optional<AvoidanceGoal>& previous = std::nullopt,
+                                   const std::optional<Eigen::Vector2d>& previous_point = std::nullopt);
 
 /// What to pass as `previous` in the next cycle of the same encounter: the goal just placed,
 /// unless nothing was reachable. A goal at the robot has no side and no place of its own, and

@@ -298,6 +298,42 @@ TEST_F(GoalRuleTest, AnEncounterGivesUpItsSideOnlyOnceItStaysOutOfReach) {
   EXPECT_EQ(back.held_cycles, 0);
 }
 
+TEST_F(GoalRuleTest, TheSideStepFollowsAnAvoidancePointThatStaysAcrossThePersonsLine) {
+  // Someone catching up from behind (walking +x at y = 0.1): the encounter stepped left, and
+  // x* has since been chosen on the right. For side_follow_cycles - 1 cycles the side step
+  // stays left; then it goes right, where x* is, and the count starts again.
+  const std::vector<PredictedPerson> people = {{1, {-3.0, 0.1}, {1.5, 0.0}}};
+  const Eigen::Vector2d robot(0.0, 0.05);
+  const auto anything = [](const Eigen::Vector2d&) { return true; };
+  const AvoidanceGoalConfig config;
+  ASSERT_GE(config.side_follow_cycles, 2);
+  const Eigen::Vector2d right_point(-0.1, -0.86);
+  std::optional<AvoidanceGoal> previous = AvoidanceGoal{{0.5, 1.6}, GoalRule::kBeside};
+  for (int k = 1; k < config.side_follow_cycles; ++k) {
+    const AvoidanceGoal kept = place_avoidance_goal(robot, people, config, anything, previous, right_point);
+    EXPECT_GT(kept.position.y(), 1.0) << "cycle " << k;
+    EXPECT_EQ(kept.other_side_cycles, k);
+    previous = previous_for_next_cycle(previous, kept);
+  }
+  const AvoidanceGoal followed = place_avoidance_goal(robot, people, config, anything, previous, right_point);
+  EXPECT_LT(followed.position.y(), -1.0) << to_string(followed.rule);
+  EXPECT_EQ(followed.other_side_cycles, 0);
+  // x* back on the goal's side, or across by no more than side_tie (on the line, where the
+  // robot stands), resets the count.
+  const AvoidanceGoal agreed =
+      place_avoidance_goal(robot, people, config, anything, AvoidanceGoal{{0.5, 1.6}, GoalRule::kBeside, 0, {}, 1},
+                           Eigen::Vector2d(0.0, 0.8));
+  EXPECT_GT(agreed.position.y(), 1.0);
+  EXPECT_EQ(agreed.other_side_cycles, 0);
+  const AvoidanceGoal on_line =
+      place_avoidance_goal(robot, people, config, anything, AvoidanceGoal{{0.5, 1.6}, GoalRule::kBeside, 0, {}, 1},
+                           Eigen::Vector2d(0.0, 0.05));
+  EXPECT_GT(on_line.position.y(), 1.0);
+  EXPECT_EQ(on_line.other_side_cycles, 0);
+  // Without an x* the side step keeps its side.
+  EXPECT_GT(place_avoidance_goal(robot, people, config, anything, previous).position.y(), 1.0);
+}
+
 TEST_F(GoalRuleTest, SlowPeoplePushAwayAndDepartingPeopleDoNotPull) {
   const AvoidanceGoal away = place({{1, {0.5, 0.0}, {0.0, 0.0}}});
   EXPECT_EQ(away.rule, GoalRule::kBeside);
@@ -320,6 +356,9 @@ TEST(PotentialField, RejectsAConfigThatCannotWork) {
   EXPECT_THROW(PotentialField{config}, std::invalid_argument);
   config = {};
   config.goal.side_switch_cycles = -1;
+  EXPECT_THROW(PotentialField{config}, std::invalid_argument);
+  config = {};
+  config.goal.side_follow_cycles = 0;
   EXPECT_THROW(PotentialField{config}, std::invalid_argument);
 }
 
