@@ -253,9 +253,9 @@ void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const predic
   diagnostics_.avoidance = std::move(choice);
 }
 
-void Pipeline::update_global_path(Time t, const Pose2& robot, const Pose2& goal) {
+void Pipeline::update_global_path(Time t, const Pose2& robot, const Pose2& goal, bool now) {
   const bool new_goal = !global_goal_ || (*global_goal_ - goal.t).norm() > 1e-6;
-  if (!new_goal && !global_path_.empty() && t - global_path_time_ < config_.replan_period) return;
+  if (!now && !new_goal && !global_path_.empty() && t - global_path_time_ < config_.replan_period) return;
   global_goal_ = goal.t;
   global_path_time_ = t;
   if (!global_planner_) {
@@ -266,7 +266,7 @@ void Pipeline::update_global_path(Time t, const Pose2& robot, const Pose2& goal)
   global_path_ = plan.ok() ? plan.path : std::vector<Eigen::Vector2d>{robot.t, goal.t};
 }
 
-Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision,
+Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision, bool resumed,
                               std::span<const prediction::TrackId> ids) {
   if (!decision.target) {
     diagnostics_.planner_status = "hold";
@@ -281,7 +281,11 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   // wall of the doorway; judged clear there, the robot resumed on the planned path through the
   // door, toward the person it had yielded to, and yielded again (doorway, full perception,
   // bench seed 5).
-  if (decision.navigating) update_global_path(t, robot, behavior_.task().goal);
+  //
+  // On resuming it is replanned at once: planned up to replan_period earlier from where the robot
+  // stood then, the path joined the corridor's centre line behind the robot, which walked back
+  // and sideways to it before setting off (non_yielding, bench seed 15: 1.5 s, 0.4 m forward).
+  if (decision.navigating) update_global_path(t, robot, behavior_.task().goal, resumed);
   else global_path_.clear();
 
   planning::TebRequest request;
@@ -438,12 +442,14 @@ Command Pipeline::step(Time t) {
   if (detour_) input.lane = std::pair(detour_->via, detour_->lane_end);
   diagnostics_.timings.avoidance = ms_since(stage);
 
+  const behavior::State before = behavior_.state();
   const behavior::BehaviorDecision decision = behavior_.update(input);
   diagnostics_.state = decision.state;
   diagnostics_.target = decision.target;
 
   stage = Clock::now();
-  const Command command = plan_motion(t, robot, decision, ids);
+  const Command command =
+      plan_motion(t, robot, decision, before == behavior::State::kAvoiding && decision.state != before, ids);
   diagnostics_.timings.planning = ms_since(stage);
   diagnostics_.command = command;
   diagnostics_.timings.total = ms_since(start);

@@ -87,8 +87,11 @@ class Pipeline {
                           const std::optional<Detour>& detour) const;
   void select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                               behavior::BehaviorInput& input);
-  void update_global_path(Time t, const Pose2& robot, const Pose2& goal);
-  Command plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision,
+  /// Replans the global path from the robot for a new goal, every replan_period, and when
+  /// `now`.
+  void update_global_path(Time t, const Pose2& robot, const Pose2& goal, bool now);
+  /// `resumed`: the behaviour has just left AVOIDING.
+  Command plan_motion(Time t, const Pose2& robot, const behavior::BehaviorDecision& decision, bool resumed,
                       std::span<const prediction::TrackId> ids);
   /// The orca strategy's motion stage: ORCA toward the TEB's would-be goal (the local goal).
   Command orca_motion(Time t, const planning::TebRequest& request, std::span<const prediction::TrackId> ids);

@@ -275,6 +275,48 @@ TEST(Pipeline, WhileYieldingTheCourseJudgedForResumingIsOneTheRobotCanWalk) {
   EXPECT_GT(reached, 0.0) << "the goal was not reached in 27 s";
 }
 
+// The paper's corridor (2.2 m wide, walls beyond |y| = 1.1 m): the robot walks from (0, 0)
+// to (16, 0) and a person who does not yield walks the centre line the other way, so the robot
+// steps aside to a wall and lets them pass. Once it resumes, it sets off toward its goal. With
+// the global path kept from while it yielded (planned from where it stood up to replan_period
+// earlier), the path joined the centre line behind it, and it walked back and sideways first
+// (non_yielding, bench seed 15: 1.5 s for 0.4 m of progress). The robot's pose is integrated from
+// its own commands; the person's path is scripted.
+TEST(Pipeline, ResumingFromTheWallTheRobotSetsOffTowardItsGoal) {
+  OccupancyGrid map(420, 52, 0.05, {-2.0, -1.3});
+  for (int r = 0; r < map.height; ++r)
+    for (int c = 0; c < map.width; ++c)
+      if (std::abs(map.center_of(c, r).y()) > 1.1) map.at(c, r) = OccupancyGrid::kOccupied;
+  Pipeline p(PipelineConfig{}, &map);
+  p.set_task(Task::go_to(Pose2(16.0, 0.0, 0.0)), 0.0);
+  Pose2 robot;
+  Command velocity;
+  std::optional<Pose2> resumed_at;  // the robot's pose on entering RESUMING
+  Time resumed_t = 0.0;
+  double least_x_after = std::numeric_limits<double>::infinity(), x_after_2s = 0.0;
+  for (int k = 1; k <= 300; ++k) {
+    const Time t = 0.1 * k;
+    const ObservedPerson seen{1, Eigen::Vector2d(14.0 - 1.3 * t, 0.0)};
+    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
+    p.push_points(empty_frame(t));
+    p.push_people(t, std::span(&seen, 1));
+    const Command c = p.step(t);
+    if (!resumed_at && p.diagnostics().state == behavior::State::kResuming) resumed_at = robot, resumed_t = t;
+    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
+    robot.yaw += 0.1 * c.wz;
+    velocity = c;
+    if (resumed_at) {
+      least_x_after = std::min(least_x_after, robot.x());
+      if (t - resumed_t <= 2.0) x_after_2s = robot.x();
+    }
+  }
+  ASSERT_TRUE(resumed_at) << "the robot did not yield and resume";
+  EXPECT_GT(std::abs(resumed_at->y()), 0.6) << "it did not step aside to a wall";
+  EXPECT_GT(least_x_after, resumed_at->x() - 0.05) << "it walked back after resuming";
+  // 2 s from standing: the lagged start and a diagonal back to the centre line, ~1.3 m ahead.
+  EXPECT_GT(x_after_2s - resumed_at->x(), 0.8);
+}
+
 // As in crowd_replay's contacts: the robot has stepped aside for someone coming head-on, and a
 // person who does not react (a recorded one) walks up from behind, from 3 m, along the line
 // where it now stands. Returns the least robot-walker centre distance, m. The robot's pose is
