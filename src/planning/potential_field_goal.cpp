@@ -115,8 +115,8 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     if (!keep_place) return lateral;
     return lateral + (anchor - lateral).dot(direction) * direction;
   };
-  // x* chosen for the previous goal on the other side of the nearest person's path line: for
-  // side_follow_cycles in a row, and the side step follows it.
+  // Last cycle's x* across the nearest person's path line from the previous goal: after
+  // side_follow_cycles such cycles in a row, the side step follows it.
   const auto offset_from_nearest = [&](const Eigen::Vector2d& x) {
     return nearest ? (x - nearest->from).dot(Eigen::Vector2d(-nearest->along.y(), nearest->along.x())) : 0.0;
   };
