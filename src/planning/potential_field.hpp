@@ -34,8 +34,10 @@
 // 0.28 m (threshold 0.265 m, before 78a23b3) it stood 0.06-0.1 m from it, and 70 of 80 corridor
 // runs kept 0.5 m from the people with truth perception (62 with full); from 0.24 m it stands
 // 0.015-0.05 m from it (the base's lag carries it a few centimetres past x* as it stops, within
-// the goal tolerance), and 77 (73) of 80 runs keep 0.5 m (docs/planning.md). alpha keeps U_att well under the threshold across
-// the grid (1/2 alpha (7 m)^2 = 25 at the far corner), so only obstacles make cells infeasible.
+// the goal tolerance), and 77 (73) of 80 runs keep 0.5 m (docs/planning.md).
+//
+// alpha keeps U_att well under the threshold across the grid (1/2 alpha (7 m)^2 = 25 at the far
+// corner), so only obstacles make cells infeasible.
 
 #include <Eigen/Core>
 #include <optional>

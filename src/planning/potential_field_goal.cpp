@@ -115,11 +115,14 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
     if (!keep_place) return lateral;
     return lateral + (anchor - lateral).dot(direction) * direction;
   };
+  // The nearest oncoming person's left, and a point's offset toward it from their path line.
+  const Eigen::Vector2d nearest_left =
+      nearest ? Eigen::Vector2d(-nearest->along.y(), nearest->along.x()) : Eigen::Vector2d::Zero();
+  const auto offset_from_nearest = [&](const Eigen::Vector2d& x) {
+    return nearest ? (x - nearest->from).dot(nearest_left) : 0.0;
+  };
   // Last cycle's x* across the nearest person's path line from the previous goal: after
   // side_follow_cycles such cycles in a row, the side step follows it.
-  const auto offset_from_nearest = [&](const Eigen::Vector2d& x) {
-    return nearest ? (x - nearest->from).dot(Eigen::Vector2d(-nearest->along.y(), nearest->along.x())) : 0.0;
-  };
   int other_side_cycles = 0;
   if (anchored && nearest && previous_point && previous_point->allFinite()) {
     const double point_offset = offset_from_nearest(*previous_point);
@@ -185,12 +188,8 @@ AvoidanceGoal place_avoidance_goal(const Eigen::Vector2d& robot, std::span<const
       if (variant == first && !follow_point && previous->held_cycles + 1 < config.side_switch_cycles) {
         AvoidanceGoal held{previous->position, previous->rule, previous->held_cycles + 1};
         held.other_side_cycles = other_side_cycles;
-        if (nearest) {
-          const Eigen::Vector2d left(-nearest->along.y(), nearest->along.x());
-          const double offset = offset_from_nearest(held.position);
-          if (std::abs(offset) > 1e-6)
-            held.held_side = HalfPlane{nearest->from, offset > 0.0 ? left : Eigen::Vector2d(-left)};
-        }
+        if (const double offset = offset_from_nearest(held.position); nearest && std::abs(offset) > 1e-6)
+          held.held_side = HalfPlane{nearest->from, offset > 0.0 ? nearest_left : Eigen::Vector2d(-nearest_left)};
         return held;
       }
     }

@@ -301,7 +301,10 @@ TEST(Pipeline, ResumingFromTheWallTheRobotSetsOffTowardItsGoal) {
     p.push_points(empty_frame(t));
     p.push_people(t, std::span(&seen, 1));
     const Command c = p.step(t);
-    if (!resumed_at && p.diagnostics().state == behavior::State::kResuming) resumed_at = robot, resumed_t = t;
+    if (!resumed_at && p.diagnostics().state == behavior::State::kResuming) {
+      resumed_at = robot;
+      resumed_t = t;
+    }
     robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
     robot.yaw += 0.1 * c.wz;
     velocity = c;
@@ -313,7 +316,8 @@ TEST(Pipeline, ResumingFromTheWallTheRobotSetsOffTowardItsGoal) {
   ASSERT_TRUE(resumed_at) << "the robot did not yield and resume";
   EXPECT_GT(std::abs(resumed_at->y()), 0.6) << "it did not step aside to a wall";
   EXPECT_GT(least_x_after, resumed_at->x() - 0.05) << "it walked back after resuming";
-  // 2 s from standing: the lagged start and a diagonal back to the centre line, ~1.3 m ahead.
+  // 2 s from standing: the lagged start and a diagonal back to the centre line (1.17 m measured;
+  // 0.31 m with the path kept from while it yielded).
   EXPECT_GT(x_after_2s - resumed_at->x(), 0.8);
 }
 
