@@ -86,8 +86,9 @@ struct AvoidanceGoalConfig {
   /// drifts toward the robot's side x* crosses over first: with x_g left behind, the robot was
   /// commanded to one side and then back to the other. In corridor_overtaking (full perception,
   /// bench seed 20) x* went right while x_g held the left, came back with x_g, and went right
-  /// again; the robot stood on the centre line for a second and a half, and the person passed it
-  /// at 0.34 m. 2: one cycle of x* across may be a flicker of feasibility.
+  /// again; the robot stayed within 0.05 m of the centre line for 1.6 s after x* first went
+  /// over (8.6-10.2 s), and the person passed it at 0.34 m. 2: one cycle of x* across may be a
+  /// flicker of feasibility.
   int side_follow_cycles = 2;
 
   template <class V>
