@@ -83,6 +83,9 @@ void validate(const PipelineConfig& c) {
   require_positive(c.nominal_speed, "nominal_speed");
   require_positive(c.came_from_length, "came_from_length");
   require_positive(c.local_goal_distance, "local_goal_distance");
+  if (!std::isfinite(c.final_approach_distance) || c.final_approach_distance < 0.0)
+    throw std::invalid_argument(fmt::format("pipeline: final_approach_distance must be finite and >= 0 (got {})",
+                                            c.final_approach_distance));
   validate(c.resume);
   planning::validate(c.avoidance_heading);
   prediction::validate(c.along_walls);
@@ -233,7 +236,13 @@ void Pipeline::record_came_from(const Pose2& robot) {
 
 void Pipeline::select_avoidance_point(const Pose2& robot, std::span<const prediction::PredictedPerson> people,
                                       behavior::BehaviorInput& input) {
-  field_.compute(local_costmap_, people, previous_field_goal_, previous_avoidance_point_);
+  // x_g of equation 6: on the final approach the task's goal (final_approach_distance), else
+  // the side step beside the people's paths.
+  const Task& task = behavior_.task();
+  if (task.kind == Task::Kind::kGoTo && (task.goal.t - robot.t).norm() < config_.final_approach_distance)
+    field_.compute(local_costmap_, task.goal.t);
+  else
+    field_.compute(local_costmap_, people, previous_field_goal_, previous_avoidance_point_);
   previous_field_goal_ = planning::previous_for_next_cycle(previous_field_goal_, field_.goal());
   planning::AvoidanceRequest request;
   request.robot = robot.t;

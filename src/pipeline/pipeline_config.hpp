@@ -51,6 +51,18 @@ struct PipelineConfig {
   double nominal_speed = 0.8;    ///< m/s
   double came_from_length = 3.0; ///< m
   double local_goal_distance = 3.0; ///< m
+  /// Within this distance of a go-to task's goal, x_g of equation 6 is the goal itself (the
+  /// paper's "the robot's navigation target") instead of the side step that
+  /// potential_field.goal places beside the people's paths: near its goal the robot yields as
+  /// close to it as the people leave room for, and has less way to make up once they have
+  /// passed. In crowd_replay the goal lies 1-1.3 m from a lane that people walk every 3 s.
+  /// Yielding beside their path, the robot waited 1.1-2.2 m short of the goal at the end, the
+  /// next walker always within the horizon before it could get there: 5 of the 6 runs of 40
+  /// (20 seeds, each perception) that missed the goal. With 3 m, 4 miss; the lowest clearance
+  /// is the same, and so is every run of the other scenarios (their encounters are farther from
+  /// their goals). 2 m left out a robot that began to yield 2.2 m short (full perception, bench
+  /// seed 4). 0: never.
+  double final_approach_distance = 3.0;  ///< m
 
   lio::LioConfig lio;
   perception::DetectorConfig detector;
@@ -87,6 +99,9 @@ struct PipelineConfig {
       "length of the robot's recent path kept for the avoidance fallback (retreat the way it came), m");
     v("local_goal_distance", local_goal_distance,
       "while navigating, the local planner drives to the point this far along the global path, m");
+    v("final_approach_distance", final_approach_distance,
+      "within this distance of a go-to goal, the avoidance stage's attractive goal x_g (equation 6) is the goal "
+      "itself, not the side step beside the people's paths (0: never), m");
     v("lio", lio, "LiDAR-inertial odometry (extrinsics are also used to place LiDAR points)");
     v("detector", detector, "TSDF map, free-space test and clustering");
     v("tracking", tracking, "full perception: clusters to tracks (equation 4)");

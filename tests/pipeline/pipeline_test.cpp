@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace stepaside::pipeline {
 namespace {
@@ -27,6 +28,20 @@ Command step_with_person(Pipeline& p, Time t, const Eigen::Vector2d& at) {
   const ObservedPerson person{1, at};
   p.push_people(t, std::span(&person, 1));
   return p.step(t);
+}
+
+// One control period at t of a robot whose pose is integrated from its own commands (executed
+// exactly): its pose and last command as odometry, no LiDAR, the people seen; then 0.1 s of
+// the new command, which is returned. The pipeline's diagnostics are this period's.
+Command drive_period(Pipeline& p, Time t, std::span<const ObservedPerson> seen, Pose2& robot, Command& velocity) {
+  p.push_odometry({t, Pose3::from_pose2(robot), velocity});
+  p.push_points(empty_frame(t));
+  p.push_people(t, seen);
+  const Command c = p.step(t);
+  robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
+  robot.yaw += 0.1 * c.wz;
+  velocity = c;
+  return c;
 }
 
 TEST(Pipeline, StopsWithoutAPoseOrWithAStaleSensorAndSaysWhy) {
@@ -161,21 +176,14 @@ Overtaking overtake_slow_walker(const PipelineConfig& config) {
   Overtaking out;
   for (int k = 1; k <= 600; ++k) {
     const Time t = 0.1 * k;
-    const Eigen::Vector2d person(4.0 + 0.4 * t, 0.0);
-    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
-    p.push_points(empty_frame(t));
-    const ObservedPerson seen{1, person};
-    p.push_people(t, std::span(&seen, 1));
-    const Command c = p.step(t);
-    out.min_distance = std::min(out.min_distance, (robot.t - person).norm());
-    out.detoured = out.detoured || p.diagnostics().detour.has_value();
+    const ObservedPerson seen{1, Eigen::Vector2d(4.0 + 0.4 * t, 0.0)};
+    out.min_distance = std::min(out.min_distance, (robot.t - seen.position).norm());
     if ((robot.t - Eigen::Vector2d(24.0, 0.0)).norm() < 0.25) {
       out.time_to_goal = t;
       break;
     }
-    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
-    robot.yaw += 0.1 * c.wz;
-    velocity = c;
+    drive_period(p, t, std::span(&seen, 1), robot, velocity);
+    out.detoured = out.detoured || p.diagnostics().detour.has_value();
   }
   for (const behavior::Transition& tr : p.behavior().transitions())
     out.cycles += tr.to == behavior::State::kAvoiding;
@@ -245,10 +253,8 @@ TEST(Pipeline, WhileYieldingTheCourseJudgedForResumingIsOneTheRobotCanWalk) {
   for (int k = 1; k <= 270 && reached < 0.0; ++k) {
     const Time t = 0.1 * k;
     const ObservedPerson seen{1, person_at(t)};
-    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
-    p.push_points(empty_frame(t));
-    p.push_people(t, std::span(&seen, 1));
-    const Command c = p.step(t);
+    if ((robot.t - goal).norm() < 0.25) reached = t;
+    drive_period(p, t, std::span(&seen, 1), robot, velocity);
     const CycleDiagnostics& d = p.diagnostics();
     if (d.state != behavior::State::kAvoiding) avoiding_since = -1.0;
     else if (avoiding_since < 0.0) avoiding_since = t;
@@ -262,10 +268,6 @@ TEST(Pipeline, WhileYieldingTheCourseJudgedForResumingIsOneTheRobotCanWalk) {
           break;
         }
     }
-    if ((robot.t - goal).norm() < 0.25) reached = t;
-    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
-    robot.yaw += 0.1 * c.wz;
-    velocity = c;
   }
   EXPECT_GT(judged, 10) << "the robot no longer yields long enough for the test";
   EXPECT_EQ(through_wall, 0) << "of " << judged << " cycles";
@@ -297,17 +299,12 @@ TEST(Pipeline, ResumingFromTheWallTheRobotSetsOffTowardItsGoal) {
   for (int k = 1; k <= 300; ++k) {
     const Time t = 0.1 * k;
     const ObservedPerson seen{1, Eigen::Vector2d(14.0 - 1.3 * t, 0.0)};
-    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
-    p.push_points(empty_frame(t));
-    p.push_people(t, std::span(&seen, 1));
-    const Command c = p.step(t);
+    const Pose2 before = robot;
+    drive_period(p, t, std::span(&seen, 1), robot, velocity);
     if (!resumed_at && p.diagnostics().state == behavior::State::kResuming) {
-      resumed_at = robot;
+      resumed_at = before;
       resumed_t = t;
     }
-    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
-    robot.yaw += 0.1 * c.wz;
-    velocity = c;
     if (resumed_at) {
       least_x_after = std::min(least_x_after, robot.x());
       if (t - resumed_t <= 2.0) x_after_2s = robot.x();
@@ -319,6 +316,52 @@ TEST(Pipeline, ResumingFromTheWallTheRobotSetsOffTowardItsGoal) {
   // 2 s from standing: the lagged start and a diagonal back to the centre line (1.17 m measured;
   // 0.31 m with the path kept from while it yielded).
   EXPECT_GT(x_after_2s - resumed_at->x(), 0.8);
+}
+
+// As in crowd_replay: the goal lies 1 m from a lane that people walk every 3 s. The robot comes
+// to it across the lane's direction, from 4 m away, while the stream passes (the last walker sets
+// off at 27 s). The robot's pose is integrated from its own commands; the walkers are scripted.
+struct FinalApproach {
+  double closest_to_goal = std::numeric_limits<double>::infinity();  ///< m, in the first 20 s
+  double closest_to_people = std::numeric_limits<double>::infinity();  ///< m, robot to person centres
+  double time_to_goal = -1.0;  ///< s, within 0.25 m; -1: not in 40 s
+};
+
+FinalApproach approach_goal_beside_a_lane(const PipelineConfig& config) {
+  Pipeline p(config);
+  const Eigen::Vector2d goal(0.0, 0.0);
+  p.set_task(Task::go_to(Pose2(goal, M_PI / 2)), 0.0);
+  Pose2 robot(0.0, -4.0, M_PI / 2);
+  Command velocity;
+  FinalApproach out;
+  for (int k = 1; k <= 400; ++k) {
+    const Time t = 0.1 * k;
+    std::vector<ObservedPerson> seen;
+    for (int i = 0; i < 10; ++i) {  // walker i sets off 8 m up the lane at 3 i s
+      const double x = -8.0 + 1.35 * (t - 3.0 * i);
+      if (x > -8.0 && x < 8.0) seen.push_back({static_cast<prediction::TrackId>(i + 1), Eigen::Vector2d(x, 1.0)});
+    }
+    for (const ObservedPerson& person : seen)
+      out.closest_to_people = std::min(out.closest_to_people, (robot.t - person.position).norm());
+    if (t <= 20.0) out.closest_to_goal = std::min(out.closest_to_goal, (robot.t - goal).norm());
+    if (out.time_to_goal < 0.0 && (robot.t - goal).norm() <= 0.25) out.time_to_goal = t;
+    drive_period(p, t, seen, robot, velocity);
+  }
+  return out;
+}
+
+TEST(Pipeline, OnTheFinalApproachTheRobotYieldsBesideItsGoal) {
+  const FinalApproach with = approach_goal_beside_a_lane({});
+  PipelineConfig side_step;  // x_g beside the people's paths all the way
+  side_step.final_approach_distance = 0.0;
+  const FinalApproach without = approach_goal_beside_a_lane(side_step);
+  // Measured: 0.86 m from the goal, 1.85 m from the nearest walker; beside the walkers' paths
+  // 1.23 m and 2.23 m. The goal itself is within the safety radius (1.2 m) of the lane.
+  EXPECT_LT(with.closest_to_goal, without.closest_to_goal - 0.25);
+  EXPECT_GT(with.closest_to_people, 1.2);
+  EXPECT_GT(without.closest_to_people, 1.2);
+  ASSERT_GT(with.time_to_goal, 0.0) << "the goal was not reached once the lane was empty";
+  EXPECT_LE(with.time_to_goal, without.time_to_goal);
 }
 
 // As in crowd_replay's contacts: the robot has stepped aside for someone coming head-on, and a
@@ -342,13 +385,7 @@ double walked_up_from_behind() {
       seen.push_back({2, walker});
       closest = std::min(closest, (robot.t - walker).norm());
     }
-    p.push_odometry({t, Pose3::from_pose2(robot), velocity});
-    p.push_points(empty_frame(t));
-    p.push_people(t, seen);
-    const Command c = p.step(t);
-    robot.t += 0.1 * (Eigen::Rotation2Dd(robot.yaw) * Eigen::Vector2d(c.vx, c.vy));
-    robot.yaw += 0.1 * c.wz;
-    velocity = c;
+    drive_period(p, t, seen, robot, velocity);
   }
   return closest;
 }
@@ -366,15 +403,20 @@ TEST(Pipeline, RejectsAnUnknownStrategy) {
   EXPECT_THROW(Pipeline{config}, std::invalid_argument);
 }
 
-TEST(Pipeline, RejectsAWarmUpThatIsNotATime) {
-  for (const double warm_up : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
-    PipelineConfig config;
-    config.perception_warm_up = warm_up;
-    try {
-      Pipeline p{config};
-      ADD_FAILURE() << warm_up << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("perception_warm_up"), std::string::npos) << e.what();
+TEST(Pipeline, RejectsAWarmUpOrFinalApproachThatIsNotAGoodNumber) {
+  for (const double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    for (double PipelineConfig::*field :
+         {&PipelineConfig::perception_warm_up, &PipelineConfig::final_approach_distance}) {
+      PipelineConfig config;
+      config.*field = bad;
+      const std::string name =
+          field == &PipelineConfig::perception_warm_up ? "perception_warm_up" : "final_approach_distance";
+      try {
+        Pipeline p{config};
+        ADD_FAILURE() << name << " " << bad << " accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      }
     }
   }
 }
