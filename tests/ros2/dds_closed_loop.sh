@@ -11,7 +11,7 @@ set -euo pipefail
 bin=$1 src=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
 # A domain of its own per run, so parallel tests and other DDS users on the host do not mix in.
-domain=$(( 150 + $$ % 80 ))
+source "$src/tests/ros2/test_domain.sh"
 
 "$bin" node --config "$src/tests/ros2/node_truth_odometry.yaml" --domain "$domain" --duration 55 \
   --stats "$out/node_stats.json" > "$out/node.log" 2>&1 &

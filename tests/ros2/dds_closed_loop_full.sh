@@ -8,7 +8,8 @@
 set -euo pipefail
 bin=$1 src=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
-domain=$(( 150 + ($$ + 41) % 80 ))
+# A domain of its own per run, so parallel tests and other DDS users on the host do not mix in.
+source "$src/tests/ros2/test_domain.sh"
 
 "$bin" node --config "$src/tests/ros2/node_full_perception.yaml" --domain "$domain" --duration 170 \
   --stats "$out/node_stats.json" > "$out/node.log" 2>&1 &

@@ -9,7 +9,8 @@
 set -euo pipefail
 bin=$1 src=$2 out=$3 stop_s=${4:-0.3} run_s=${5:-0.02}
 rm -rf "$out" && mkdir -p "$out"
-domain=$(( 150 + $$ % 80 ))
+# A domain of its own per run, so parallel tests and other DDS users on the host do not mix in.
+source "$src/tests/ros2/test_domain.sh"
 "$bin" node --config "$src/tests/ros2/node_truth_odometry.yaml" --domain "$domain" --duration 200 \
   --stats "$out/node_stats.json" > "$out/node.log" 2>&1 &
 node_pid=$!

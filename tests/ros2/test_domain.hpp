@@ -4,7 +4,7 @@
 // sometimes picked by both: Cyclone DDS then failed to create the second participant ("failed
 // to bind ... address in use"). Each domain of 100-149 has a lock file; the first one whose
 // lock this process gets is its domain for as long as it runs (the lock goes with the process).
-// The shell tests (tests/ros2/*.sh) keep to 150-229.
+// The shell tests (tests/ros2/*.sh) take 150-229 the same way (test_domain.sh).
 
 #include <fcntl.h>
 #include <sys/file.h>
