@@ -24,6 +24,7 @@ map_frame: odom               # the frame the odometry reports poses in
 base_frame: base_link
 control_rate: 10.0
 clock: sensor
+sync_timeout: 0.1             # s of sensor time a cycle waits for the LiDAR frame (and IMU or odometry) of its period
 sensor_silence_timeout: 0.5   # s of wall time with no sensor message at all: zero twist until data returns
 map: ""                       # a map_server YAML of the known map, relative to this file
 initial_pose: []              # [x, y, z, yaw] of the base in map_frame at the first LiDAR frame (full perception starts its odometry there); [] = none

@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "formats/format_error.hpp"
 #include "formats/ros2_point_cloud.hpp"
@@ -44,6 +46,7 @@ void validate(const Ros2NodeConfig& c) {
   if (!(c.control_rate > 0.0 && c.control_rate <= 1000.0)) fail("control_rate", "must be in (0, 1000] Hz");
   if (c.clock != "sensor" && c.clock != "system") fail("clock", fmt::format("'{}' is not sensor or system", c.clock));
   if (!(c.sensor_silence_timeout > 0.0)) fail("sensor_silence_timeout", "must be > 0 s");
+  if (!(std::isfinite(c.sync_timeout) && c.sync_timeout >= 0.0)) fail("sync_timeout", "must be finite and >= 0 s");
   if (!c.goal.empty() && c.goal.size() != 3) fail("goal", "must be [x, y, yaw] or empty");
   for (const std::string* topic : {&c.lidar_topic, &c.imu_topic, &c.goal_topic, &c.cmd_vel_topic,
                                    &c.odometry_out_topic, &c.markers_topic, &c.avoidance_point_topic, &c.state_topic})
@@ -75,6 +78,7 @@ struct Ros2Node::Impl {
   struct Arrivals {
     const char* name;
     std::optional<Clock::time_point> last;
+    std::optional<double> covered;  ///< relative s up to which its data reach (sensor clock)
   };
 
   double accel_scale;
@@ -83,7 +87,8 @@ struct Ros2Node::Impl {
   double last_cycle_t = -std::numeric_limits<double>::infinity();
   double next_cycle_t = -std::numeric_limits<double>::infinity();  ///< sensor clock: next cycle due
   Clock::time_point next_tick = Clock::now();  ///< wall: next control period (system clock, watchdog)
-  Arrivals lidar_arrivals{"lidar", {}}, imu_arrivals{"imu", {}}, odometry_arrivals{"odometry", {}};
+  Arrivals lidar_arrivals{"lidar", {}, {}}, imu_arrivals{"imu", {}, {}}, odometry_arrivals{"odometry", {}, {}};
+  std::vector<const Arrivals*> needed;  ///< the streams the Pipeline needs (perception front end)
   std::optional<Clock::time_point> last_arrival;  ///< of any sensor message
   std::optional<Pose2> goal;
   bool task_set = false;
@@ -125,6 +130,9 @@ struct Ros2Node::Impl {
                           QosProfile::from_name(c.odometry_qos));
       waitset.attach(odometry_in->handle());
     }
+    for (const std::string& stream : pipeline.perception().needed_streams())
+      for (const Arrivals* a : {&lidar_arrivals, &imu_arrivals, &odometry_arrivals})
+        if (stream == a->name) needed.push_back(a);
     if (c.clock == "system") epoch = std::floor(system_now());
     if (!c.goal.empty()) goal = Pose2(c.goal[0], c.goal[1], c.goal[2]);
     initial_pose = initial_pose_from(c.initial_pose, "node config: initial_pose");
@@ -139,15 +147,22 @@ struct Ros2Node::Impl {
     if (logged.insert(kind).second) spdlog::warn("node: dropping {} ({}); further ones are only counted", kind, why);
   }
 
-  /// A usable sensor message of `stream`, stamped `stamp_abs` (absolute s): its time in the
-  /// node's clock (feeding the sensor clock), or nullopt for a stamp that cannot be one.
-  std::optional<double> arrived(Arrivals& stream, double stamp_abs) {
+  /// A usable sensor message of `stream`, stamped `stamp_abs` (absolute s) with data reaching
+  /// `extent` s beyond it (a LiDAR frame's last point): its time in the node's clock (feeding
+  /// the sensor clock), or nullopt for a stamp that cannot be one.
+  std::optional<double> arrived(Arrivals& stream, double stamp_abs, double extent = 0.0) {
     if (!std::isfinite(stamp_abs) || stamp_abs < 0.0) return std::nullopt;
     if (!epoch) epoch = std::floor(stamp_abs);
     const double t = stamp_abs - *epoch;
     if (!newest_stamp || t > *newest_stamp) newest_stamp = t;
+    stream.covered = std::max(stream.covered.value_or(t + extent), t + extent);
     stream.last = last_arrival = Clock::now();
     return t;
+  }
+
+  /// Whether every stream the Pipeline needs has data reaching `t` (relative s).
+  bool covered_to(double t) const {
+    return std::all_of(needed.begin(), needed.end(), [t](const Arrivals* a) { return a->covered && *a->covered >= t; });
   }
 
   /// Why the robot must hold still at wall time `wall` because no sensor message has arrived
@@ -195,7 +210,10 @@ struct Ros2Node::Impl {
   }
 
   void push_frame(NodeStats& stats, PointFrame frame, std::size_t dropped) {
-    const auto t = arrived(lidar_arrivals, frame.stamp);
+    float extent = 0.f;
+    for (const LidarPoint& p : frame.points)
+      if (std::isfinite(p.dt)) extent = std::max(extent, p.dt);
+    const auto t = arrived(lidar_arrivals, frame.stamp, extent);
     if (!t) return reject(stats, "LiDAR frame with a bad stamp", fmt::format("stamp {}", frame.stamp));
     frame.stamp = *t;
     stats.dropped_points += dropped;
@@ -320,11 +338,20 @@ void Ros2Node::spin_once(std::chrono::milliseconds max_wait) {
     if (tick) n.hold(stats_, *why);
   } else if (n.config.clock == "sensor") {
     // A cycle per control period of sensor time, on the stamp that completes it: a slow but
-    // steady stream slows the cycles instead of making the data look old.
-    if (*n.newest_stamp >= n.next_cycle_t - kCycleStampTolerance) {
+    // steady stream slows the cycles instead of making the data look old. It waits up to
+    // sync_timeout for the needed streams to cover the period (to within half of it). The
+    // first is due at the first stamp, and so also waits for every needed stream: run on a
+    // first LiDAR frame that came before its period's IMU, it started the odometry without
+    // them, and the run took another course (Ros2NodeConfig::sync_timeout).
+    if (!std::isfinite(n.next_cycle_t)) n.next_cycle_t = *n.newest_stamp;
+    const bool due = *n.newest_stamp >= n.next_cycle_t - kCycleStampTolerance;
+    if (due && (n.covered_to(n.next_cycle_t - 0.5 * period) ||
+                *n.newest_stamp >= n.next_cycle_t + n.config.sync_timeout - kCycleStampTolerance)) {
       cycle_t = *n.newest_stamp;
-      // On the grid of periods, unless the stamps jumped past it (start, a gap): then from here.
-      n.next_cycle_t = *n.newest_stamp - n.next_cycle_t < period ? n.next_cycle_t + period : *n.newest_stamp + period;
+      // On the grid of periods, unless the stamps jumped past it (the first cycle, a gap, a
+      // wait for a stream that did not come): then from here.
+      n.next_cycle_t = *n.newest_stamp - n.next_cycle_t < period - kCycleStampTolerance ? n.next_cycle_t + period
+                                                                                       : *n.newest_stamp + period;
     }
   } else if (tick) {
     cycle_t = Impl::system_now() - *n.epoch;

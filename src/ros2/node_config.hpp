@@ -50,6 +50,18 @@ struct Ros2NodeConfig {
   /// stops because nothing arrives any more is caught by sensor_silence_timeout. "system": the
   /// wall clock, cycles at control_rate of it (the sensors are stamped by a synchronised clock).
   std::string clock = "sensor";
+  /// Sensor clock: a due cycle waits until every stream the Pipeline needs (the LiDAR and the
+  /// IMU or odometry) covers its period to within half of it, a LiDAR frame up to its last
+  /// point, for at most this much sensor time; then it runs with what there is, and the
+  /// Pipeline judges a stream that stays behind stale. The streams come on separate topics in
+  /// no set order. Run on the newest stamp alone, the first cycle sometimes took the first
+  /// LiDAR frame before its period's IMU and started the odometry without them, and the run
+  /// took another course: in the DDS closed loop beside another test, 2 of 20 runs started so
+  /// and 1 of 20 ran differently (once the robot touched the corridor's wall); with the wait,
+  /// all 20 ran the same. Later cycles wait likewise for a frame that comes after its period's
+  /// IMU. 0: no wait. In lockstep no sensor time passes while the node waits, so the wait ends
+  /// when the data arrive.
+  double sync_timeout = 0.1;  ///< s
   /// Wall-clock watchdog, s: when no sensor message at all has arrived for this long, the node
   /// publishes a zero twist every control period and says which streams fell silent (a dead
   /// driver or cable freezes the sensor clock, so stamps alone would never call it stale).
@@ -84,6 +96,8 @@ struct Ros2NodeConfig {
     v("base_frame", base_frame, "the robot's body frame (child_frame_id of the odometry)");
     v("control_rate", control_rate, "Pipeline cycles and cmd_vel messages per second, Hz");
     v("clock", clock, "sensor (the newest sensor stamp; cycles when it has advanced a period) or system (wall clock)");
+    v("sync_timeout", sync_timeout,
+      "sensor clock: sensor time a due cycle waits for every needed stream to cover its period, s (0: no wait)");
     v("sensor_silence_timeout", sensor_silence_timeout,
       "wall time without any sensor message after which the robot stops (zero twist), s");
     v("map", map, "map_server YAML of the known map, relative to this file; empty: open floor");

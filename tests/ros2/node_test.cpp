@@ -155,6 +155,39 @@ TEST(NodeStaleness, ASlowButSteadyStreamWithTheLidarLastIsNotStale) {
   EXPECT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
 }
 
+// A period's LiDAR frame is large and may arrive after its IMU and odometry, or before them:
+// each cycle, the first one too, waits for every stream it needs (sync_timeout), so that it never
+// steers on the frame before, a period late, nor starts without its odometry.
+TEST(NodeStaleness, ACycleWaitsForEveryStreamOfItsPeriod) {
+  for (const double sync_timeout : {0.1, 0.0}) {
+    SCOPED_TRACE(sync_timeout);
+    const std::uint32_t domain = test::test_domain();
+    FakeRobot robot(domain);
+    Ros2NodeConfig config = truth_config(domain);
+    config.sync_timeout = sync_timeout;
+    Ros2Node node(config, nullptr);
+    ASSERT_TRUE(robot.connected());
+    const bool waits = sync_timeout > 0.0;
+    // The first frame before the first odometry.
+    robot.publish_lidar(1);
+    spin_for(node, milliseconds(100));
+    EXPECT_EQ(node.stats().cycles, waits ? 0u : 1u);
+    robot.publish_odometry_and_imu(1);
+    spin_until_cycles(node, 1);
+    EXPECT_EQ(node.stats().stop_reasons.count("no odometry data yet"), waits ? 0u : 1u);
+    drive(node, robot, 2, 3);
+    // A frame after its period's odometry.
+    const std::size_t cycles = node.stats().cycles;
+    robot.publish_odometry_and_imu(4);
+    spin_for(node, milliseconds(100));
+    EXPECT_EQ(node.stats().cycles, waits ? cycles : cycles + 1);
+    robot.publish_lidar(4);
+    spin_until_cycles(node, cycles + 1);
+    spin_for(node, milliseconds(50));
+    EXPECT_EQ(node.stats().cycles, cycles + 1) << "one cycle per period";
+  }
+}
+
 TEST(NodeStaleness, ALidarDropoutStopsTheRobotWithZeroTwistAndSaysWhy) {
   const std::uint32_t domain = test::test_domain();
   FakeRobot robot(domain);
@@ -162,11 +195,14 @@ TEST(NodeStaleness, ALidarDropoutStopsTheRobotWithZeroTwistAndSaysWhy) {
   ASSERT_TRUE(robot.connected());
   drive(node, robot, 1, 5);
   ASSERT_TRUE(moving(robot.last_cmd)) << "state: " << robot.last_state;
-  // The LiDAR stops; odometry and IMU go on, so its stamps fall behind theirs.
+  // The LiDAR stops; odometry and IMU go on, so its stamps fall behind theirs. Each cycle waits
+  // sync_timeout (a period) of sensor time for the frame, then runs without it.
+  const std::size_t before = node.stats().cycles;
   for (int k = 6; k <= 10; ++k) {
     robot.publish_odometry_and_imu(k);
-    spin_until_cycles(node, static_cast<std::size_t>(k));
+    spin_for(node, milliseconds(60));
   }
+  EXPECT_GE(node.stats().cycles, before + 2) << "the cycles stopped with the LiDAR";
   spin_for(node, milliseconds(50));
   robot.take_outputs();
   EXPECT_NE(node.pipeline().diagnostics().stop_reason.find("lidar stale"), std::string::npos)
@@ -267,10 +303,15 @@ TEST(NodeInputs, FullPerceptionStartsAtTheInitialPose) {
   EXPECT_NEAR(d.robot.yaw, 0.5, 0.05);
 }
 
-TEST(NodeConfig, ANonPositiveSilenceTimeoutAndABadInitialPoseAreRefused) {
+TEST(NodeConfig, ANonPositiveSilenceTimeoutABadSyncTimeoutAndABadInitialPoseAreRefused) {
   Ros2NodeConfig c;
   c.sensor_silence_timeout = 0.0;
   EXPECT_THROW(validate(c), std::invalid_argument);
+  for (const double bad : {-0.1, std::nan("")}) {
+    Ros2NodeConfig sync;
+    sync.sync_timeout = bad;
+    EXPECT_THROW(validate(sync), std::invalid_argument);
+  }
   Ros2NodeConfig no_queue;
   no_queue.imu_queue_depth = 0;
   EXPECT_THROW(validate(no_queue), std::invalid_argument);
