@@ -1,6 +1,8 @@
 #pragma once
 // One LiDAR frame: points in the sensor frame, each with its own time offset from the frame stamp.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -27,5 +29,13 @@ struct PointFrame {
   Time stamp = 0.0;  ///< time of the first point of the frame
   std::vector<LidarPoint> points;
 };
+
+/// How far the frame reaches past its stamp: the largest finite point offset, s (0 when empty).
+inline float last_point_dt(const PointFrame& frame) {
+  float last = 0.f;
+  for (const LidarPoint& p : frame.points)
+    if (std::isfinite(p.dt)) last = std::max(last, p.dt);
+  return last;
+}
 
 }  // namespace stepaside

@@ -19,14 +19,6 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The time of a frame's last point: the odometry wants the IMU up to it before the frame.
-Time frame_end(const PointFrame& frame) {
-  float last = 0.f;
-  for (const LidarPoint& p : frame.points)
-    if (std::isfinite(p.dt)) last = std::max(last, p.dt);
-  return frame.stamp + static_cast<double>(last);
-}
-
 }  // namespace
 
 FullPerception::FullPerception(const PipelineConfig& config, double reach)
@@ -70,7 +62,8 @@ std::vector<PersonObservation> FullPerception::take_people() { return std::excha
 void FullPerception::update(Time) {
   odometry_ms_ = perception_ms_ = 0.0;
   while (!frames_.empty()) {
-    const Time end = frame_end(frames_.front());
+    // The time of the frame's last point: the odometry wants the IMU up to it before the frame.
+    const Time end = frames_.front().stamp + static_cast<double>(last_point_dt(frames_.front()));
     // Wait for the IMU to reach the frame's end, unless a newer frame says it will not.
     if (newest_imu_ < end && frames_.size() < 2) break;
     const PointFrame frame = std::move(frames_.front());

@@ -210,10 +210,7 @@ struct Ros2Node::Impl {
   }
 
   void push_frame(NodeStats& stats, PointFrame frame, std::size_t dropped) {
-    float extent = 0.f;
-    for (const LidarPoint& p : frame.points)
-      if (std::isfinite(p.dt)) extent = std::max(extent, p.dt);
-    const auto t = arrived(lidar_arrivals, frame.stamp, extent);
+    const auto t = arrived(lidar_arrivals, frame.stamp, last_point_dt(frame));
     if (!t) return reject(stats, "LiDAR frame with a bad stamp", fmt::format("stamp {}", frame.stamp));
     frame.stamp = *t;
     stats.dropped_points += dropped;
