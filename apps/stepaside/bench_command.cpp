@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -26,7 +27,7 @@ struct BenchArgs {
   std::vector<std::string> controllers;
   std::vector<std::string> perceptions = {"truth", "full"};
   std::vector<std::string> scenarios;
-  int jobs = 2;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool no_reports = false;
   bool quiet = false;
   std::optional<std::filesystem::path> config;
@@ -74,8 +75,8 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
   cmd->add_option("--controllers", args->controllers,
-                  fmt::format("Comma-separated controllers (default: {}; available: {})",
-                              fmt::join(eval::default_bench_controllers(), ","), fmt::join(eval::controller_names(), ",")))
+                  fmt::format("Comma-separated controllers (default: {})",
+                              fmt::join(eval::default_bench_controllers(), ",")))
       ->delimiter(',')
       ->check(CLI::IsMember(eval::controller_names()));
   cmd->add_option("--perception", args->perceptions,
@@ -90,7 +91,7 @@ void add_bench_command(CLI::App& app) {
                   "Pipeline settings for every run of the proactive, conventional and orca controllers (YAML, "
                   "any subset of the `pipeline:` keys of config/robot.yaml); --perception still sets each run's mode")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--jobs", args->jobs, "Runs at the same time (one per core)")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_option("--jobs", args->jobs, "Runs at the same time (default: one per core of this machine)")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_flag("--no-reports", args->no_reports, "Do not write each run's report.html (faster)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args] { run_bench_command(*args); });

@@ -55,7 +55,7 @@ void add_eval_lio_command(CLI::App& app) {
   auto args = std::make_shared<EvalLioArgs>();
   CLI::App* cmd = eval_command(app).add_subcommand(
       "lio", "LiDAR-inertial odometry on a scenario simulated live, against ground truth; writes lio.json and report.html");
-  cmd->add_option("scenario", args->scenario, "Scenario file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("scenario", args->scenario, "Scenario YAML (see docs/scenarios.md)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--odometry", args->odometry, "pointwise (Point-LIO style) or frame (the frame-based baseline)")
       ->capture_default_str()
       ->check(CLI::IsMember(lio::odometry_names()));
@@ -64,10 +64,10 @@ void add_eval_lio_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--duration", args->duration, "Simulate this many seconds instead of the scenario's")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", args->seed, "Seed instead of the scenario's");
+  cmd->add_option("--seed", args->seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
   cmd->add_option("--prior-map", args->prior_map,
-                  "Seed the odometry's map first: 'known' (the scenario's world) or a PCD file (map frame)");
-  cmd->add_flag("--quiet", args->quiet, "No progress bar");
+                  "Seed the odometry's map first: 'known' (the scenario's world) or a PCD file (map frame) (default: none, the map starts empty)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args] { run_eval_lio(*args); });
 }
 

@@ -63,14 +63,14 @@ void add_eval_perception_command(CLI::App& app) {
       "perception",
       "Dynamic object detection and tracking against the simulator's labels (perception.json, report.html), "
       "or over a real static scan sequence (--kitti)");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML")->check(CLI::ExistingFile);
+  cmd->add_option("scenario", args->scenario, "Scenario YAML (see docs/scenarios.md); required unless --kitti")->check(CLI::ExistingFile);
   cmd->add_option("--pose-source", args->pose_source,
                   "LiDAR poses: truth (upper bound), pointwise (PointwiseLio), frame (FrameLio)")
       ->capture_default_str()
       ->check(CLI::IsMember(eval::pose_source_names()));
   cmd->add_option("--kitti", args->kitti, "Folder of KITTI velodyne .bin scans (10 Hz) instead of a scenario")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--poses", args->poses, "KITTI-format pose file, one 3x4 matrix per scan")->check(CLI::ExistingFile);
+  cmd->add_option("--poses", args->poses, "With --kitti (required there): KITTI-format pose file, one 3x4 matrix per scan")->check(CLI::ExistingFile);
   cmd->add_option("--config", args->config, "YAML with perception settings (detection, tracking) to override")
       ->check(CLI::ExistingFile);
   cmd->add_option("--duration", args->duration, "Override the scenario's duration, s")->check(CLI::PositiveNumber);

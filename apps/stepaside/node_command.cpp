@@ -88,7 +88,7 @@ void add_node_command(CLI::App& app) {
       "against the others, or silence on the wall clock, stops the robot with a zero twist and says why. On exit "
       "it prints its counters: messages, cycles stopped by the Pipeline (by reason), control periods held by the "
       "wall-clock watchdog, its own time per cycle, and each behaviour transition with its reason.");
-  cmd->add_option("--config", args->config, "Node configuration YAML (sample: config/robot.yaml; keys: docs/ros2.md)")
+  cmd->add_option("--config", args->config, "Node configuration YAML (sample: config/robot.yaml; every key with its default: src/ros2/node_config.hpp, explained in docs/ros2.md)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--duration", args->duration,

@@ -1,5 +1,4 @@
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -12,7 +11,9 @@
 #include "eval/run_report.hpp"
 #include "eval/sim_run.hpp"
 #include "formats/yaml_config.hpp"
+#include "pipeline/pipeline_config.hpp"
 #include "ros2/dds_sim.hpp"
+#include "ros2/node_config.hpp"
 #include "sim/scenario.hpp"
 
 namespace stepaside::cli {
@@ -124,14 +125,14 @@ void run_sim(const SimArgs& args) {
 
 void add_sim_command(CLI::App& app) {
   auto args = std::make_shared<SimArgs>();
-  CLI::App* sim = app.add_subcommand("sim", "Run a scenario in the simulator; write summary.json and report.html");
+  CLI::App* sim = app.add_subcommand("sim", "Run a scenario in the simulator; write summary.json, report.html and run.mcap");
   sim->add_option("scenario", args->scenario, "Scenario YAML (see docs/scenarios.md)")->required()->check(CLI::ExistingFile);
   sim->add_option("--out", args->out, "Output directory")->capture_default_str();
   sim->add_option("--seed", args->seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
   sim->add_option("--duration", args->duration, "Override the scenario's duration, s")->check(CLI::PositiveNumber);
   sim->add_option("--controller", args->controller,
-                  fmt::format("Who drives the robot: {} (default: the scenario's `controller`, else passive)",
-                              fmt::join(eval::controller_names(), ", ")))
+                  "Who drives the robot (default: the scenario's `controller`, else passive; README, "
+                  "\"Controllers\")")
       ->check(CLI::IsMember(eval::controller_names()));
   sim->add_option("--config", args->config,
                   "Pipeline settings for the proactive, conventional and orca controllers (YAML, any subset of "
@@ -140,11 +141,11 @@ void add_sim_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sim->add_option("--perception", args->perception,
                   "Where the pipeline controllers get people and the pose: truth (ground truth) or full (LiDAR "
-                  "and IMU only); overrides --config")
+                  "and IMU only); overrides --config (default: the --config's, else truth)")
       ->check(CLI::IsMember({"truth", "full"}));
   sim->add_option("--record", args->record,
-                  "Also write the sensor stream (LiDAR with per-point time and labels, IMU, true poses) to this "
-                  "directory (docs/recording.md)");
+                  "Also write the sensor stream (LiDAR with per-point time and labels, IMU, true poses, people) "
+                  "to this directory (docs/recording.md)");
   sim->add_flag("--no-counterfactual", args->no_counterfactual,
                 "Skip the run without the robot (people's extra travel time is then not reported)");
   sim->add_flag("--no-mcap", args->no_mcap, "Do not write run.mcap (the run as MCAP for Foxglove, docs/mcap.md)");
@@ -168,9 +169,24 @@ void add_sim_command(CLI::App& app) {
 }
 
 void add_defaults_command(CLI::App& app) {
-  CLI::App* defaults =
-      app.add_subcommand("defaults", "Print every tunable scenario setting with its default value and unit, as YAML");
-  defaults->callback([] { fmt::print("{}", sim::scenario_defaults_yaml()); });
+  struct DefaultsArgs {
+    bool pipeline = false, node = false;
+  };
+  auto args = std::make_shared<DefaultsArgs>();
+  CLI::App* defaults = app.add_subcommand(
+      "defaults", "Print every tunable setting with its default value and documentation, as YAML to start a file from");
+  defaults->add_flag("--pipeline", args->pipeline,
+                     "The Pipeline's settings instead of the scenario's: a `--config` file of sim and bench, and "
+                     "the `pipeline:` map of the node's and replay's");
+  defaults->add_flag("--node", args->node,
+                     "The ROS 2 node's settings, the Pipeline's under `pipeline:` (a `node --config` file, as "
+                     "config/robot.yaml)")
+      ->excludes("--pipeline");
+  defaults->callback([args] {
+    if (args->node) fmt::print("{}", formats::config_to_yaml(ros2::Ros2NodeConfig{}));
+    else if (args->pipeline) fmt::print("{}", formats::config_to_yaml(pipeline::PipelineConfig{}));
+    else fmt::print("{}", sim::scenario_defaults_yaml());
+  });
 }
 
 }  // namespace stepaside::cli

@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "formats/yaml_config.hpp"
 #include "ros2/dds.hpp"
 #include "ros2/messages.hpp"
 #include "ros2/node.hpp"
@@ -320,6 +321,21 @@ TEST(NodeConfig, ANonPositiveSilenceTimeoutABadSyncTimeoutAndABadInitialPoseAreR
   EXPECT_THROW(validate(no_yaw), std::invalid_argument);
   no_yaw.initial_pose.push_back(std::nan(""));
   EXPECT_THROW(validate(no_yaw), std::invalid_argument);
+}
+
+TEST(NodeConfig, PrintedDefaultsReadBackAsTheDefaults) {
+  // `stepaside defaults --node` prints this (and `--pipeline` its pipeline part): a file
+  // started from it must mean the defaults, every value printed exactly enough to read back.
+  const std::string printed = formats::config_to_yaml(Ros2NodeConfig{});
+  Ros2NodeConfig c;
+  c.lidar_topic = "/elsewhere";
+  c.sync_timeout = 0.7;
+  c.initial_pose = {1.0, 2.0, 0.0, 0.5};
+  c.pipeline.perception = "full";
+  c.pipeline.final_approach_distance = 9.0;
+  formats::read_config(formats::YamlNode::load_string(printed, "defaults --node"), c);
+  EXPECT_EQ(formats::config_to_yaml(c), printed);
+  EXPECT_EQ(c.pipeline.perception, pipeline::PipelineConfig{}.perception);
 }
 
 }  // namespace
