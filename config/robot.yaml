@@ -10,7 +10,7 @@ imu_topic: /livox/imu
 imu_qos: sensor_data
 imu_queue_depth: 400          # samples kept for the node (2 s at 200 Hz): the odometry needs every one
 imu_accel_in_g: true          # the Livox driver publishes linear_acceleration in g
-odometry_topic: /odom         # the robot's own odometry (e.g. unitree_ros); "" for none
+odometry_topic: /odom         # the robot's own odometry (e.g. unitree_ros), the pose with perception truth (full ignores it); "" for none
 odometry_qos: sensor_data
 goal_topic: /goal_pose        # RViz "2D Goal Pose", Foxglove's publish panel
 
@@ -20,7 +20,7 @@ markers_topic: /stepaside/tracks
 avoidance_point_topic: /stepaside/avoidance_point
 state_topic: /stepaside/state
 
-map_frame: odom               # the frame the odometry reports poses in
+map_frame: odom               # the frame of every pose: the odometry's (truth), or the LIO's, starting at initial_pose (full)
 base_frame: base_link
 control_rate: 10.0
 clock: sensor
@@ -30,5 +30,5 @@ map: ""                       # a map_server YAML of the known map, relative to 
 initial_pose: []              # [x, y, z, yaw] of the base in map_frame at the first LiDAR frame (full perception starts its odometry there); [] = none
 
 pipeline:
-  perception: truth           # the robot's odometry for the pose; `full` (LiDAR + IMU) once available
+  perception: full            # pose, people and obstacles from the LiDAR and IMU alone (the method); `truth`: the pose from odometry_topic and no people, so it navigates but never yields
   strategy: proactive
