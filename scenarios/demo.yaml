@@ -1,6 +1,7 @@
-# The README's default scenario: the robot trots across the hall while two people cross its
-# way; people (social force) react to the robot, the robot (waypoints) does not yet react to
-# them. Runs in a few seconds.
+# A short scene for the tests (the simulator, the report in Chromium, run.mcap): the robot
+# trots across the hall while two people cross its way; people (social force) react to the
+# robot, and the robot reacts to them with `--controller proactive` (its own `waypoints` walks
+# blind). Runs in a few seconds.
 name: demo
 description: Robot crossing a hall while two people cross its way
 duration: 20.0

@@ -14,7 +14,7 @@
 # encounter); `head_on` applies the reaction-margin criterion (>= 1.5 s for a 1.3 m/s walker);
 # `disturbance` counts it in the proactive / conventional / orca disturbance comparison (the
 # paper's experiments); `non_yielding` is the person who does not yield.
-# An `acceptance:` map may override the thresholds (`stepaside bench --help`, docs/benchmark.md).
+# An `acceptance:` map may override the thresholds (AcceptanceConfig in src/eval/suite.hpp, docs/benchmark.md).
 scenarios:
   # the paper's experiments
   - file: stationary_single.yaml
