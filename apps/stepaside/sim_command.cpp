@@ -20,6 +20,12 @@ namespace stepaside::cli {
 
 namespace {
 
+// A message the log could not stamp is left out of it; say so rather than lose it silently.
+void print_mcap_dropped(const eval::RunMcapWriter& mcap) {
+  if (mcap.dropped() > 0)
+    fmt::print("  MCAP log: {} messages left out (their time was not finite or negative)\n", mcap.dropped());
+}
+
 struct SimArgs {
   std::filesystem::path scenario;
   std::filesystem::path out = "out/sim";
@@ -61,6 +67,7 @@ void run_dds(const SimArgs& args, const sim::Scenario& sc) {
              s["collisions"].get<std::size_t>(),
              s["goal_reached"].get<bool>() ? fmt::format("yes, at {:.1f} s", s["time_to_goal_s"].get<double>()) : "no");
   if (mcap) fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
+  if (mcap) print_mcap_dropped(*mcap);
   fmt::print("  summary: {}\n", (args.out / "summary.json").string());
   if (report) fmt::print("report: {}\n", std::filesystem::absolute(report_path).string());
 }
@@ -116,6 +123,7 @@ void run_sim(const SimArgs& args) {
                "{:.2f} s on its chunk thread)\n",
                (args.out / "run.mcap").string(), static_cast<double>(mcap->bytes()) / 1e6, mcap->cpu_seconds(),
                100.0 * mcap->cpu_seconds() / std::max(rest, 1e-9), rest, mcap->background_cpu_seconds());
+    print_mcap_dropped(*mcap);
   }
   fmt::print("  summary: {}\n", r.summary_path.string());
   fmt::print("report: {}\n", std::filesystem::absolute(r.report_path).string());

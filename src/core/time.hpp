@@ -5,7 +5,6 @@
 
 namespace stepaside {
 
-using Time = double;      ///< seconds since the front end's epoch
-using Duration = double;  ///< seconds
+using Time = double;  ///< seconds since the front end's epoch
 
 }  // namespace stepaside

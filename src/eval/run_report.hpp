@@ -71,10 +71,6 @@ class RunReportBuilder {
   /// Writes report.html with `summary` shown beside the replay.
   void write(const std::filesystem::path& path, const nlohmann::json& summary) const;
 
-  /// Values that were not finite and were left out of the report (a track, a pose, a
-  /// candidate); the page shows the count.
-  int dropped_non_finite() const { return dropped_non_finite_; }
-
  private:
   nlohmann::json cycle_json(const pipeline::Pipeline& pipeline);
   /// frame["lidar"] from the points to draw (label 0 static, > 0 dynamic), within the budget.
@@ -94,7 +90,7 @@ class RunReportBuilder {
   Pose3 T_base_lidar_;
   nlohmann::json data_;
   std::vector<StampedPose> recent_poses_;  ///< to place each LiDAR point with its own pose
-  int dropped_non_finite_ = 0;
+  int dropped_non_finite_ = 0;  ///< values left out (a track, a pose, a candidate): the page shows the count
   std::optional<Time> last_field_time_;
   int last_field_ = -1;
   std::vector<Eigen::Vector2d> last_path_;

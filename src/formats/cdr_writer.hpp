@@ -51,7 +51,6 @@ class CdrWriter {
   void reserve(std::size_t n) { out_.reserve(n); }
 
   /// The serialised message, header included.
-  const std::string& bytes() const { return out_; }
   std::string take() { return std::move(out_); }
 
  private:

@@ -41,7 +41,6 @@ class ByteWriter {
   std::size_t size() const { return out_.size(); }
   /// Overwrites a u64 written earlier at `at` (record lengths are known only after the content).
   void patch_u64(std::size_t at, std::uint64_t v) { std::memcpy(out_.data() + at, &v, 8); }
-  void patch_u32(std::size_t at, std::uint32_t v) { std::memcpy(out_.data() + at, &v, 4); }
 
  private:
   std::string& out_;

@@ -54,7 +54,6 @@ struct CycleDiagnostics {
   /// The detour the course goes through (resume_courses.hpp), when one is in force.
   std::optional<Detour> detour;
   std::vector<Pose2> band;         ///< the chosen band's poses
-  std::vector<double> band_times;  ///< s after t, per pose
   std::string planner_status;
   std::string planner_message;
 

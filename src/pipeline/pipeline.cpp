@@ -343,12 +343,8 @@ Command Pipeline::plan_motion(Time t, const Pose2& robot, const behavior::Behavi
   diagnostics_.planner_status = std::string(planning::to_string(result.status));
   diagnostics_.planner_message = result.message;
   diagnostics_.global_path = global_path_;
-  if (const planning::TebBand* band = teb_.band()) {
-    for (int i = 0; i < band->size(); ++i) {
-      diagnostics_.band.push_back(band->pose(i));
-      diagnostics_.band_times.push_back(band->time_of(i));
-    }
-  }
+  if (const planning::TebBand* band = teb_.band())
+    for (int i = 0; i < band->size(); ++i) diagnostics_.band.push_back(band->pose(i));
   return result.command;
 }
 

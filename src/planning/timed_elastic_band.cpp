@@ -346,7 +346,6 @@ TebResult TimedElasticBand::plan(const TebRequest& request) {
     return result;
   }
   if (best > 0 && current_cost < kInf && best_cost >= config_.selection_cost_hysteresis * current_cost) best = 0;
-  result.switched_class = best > 0;
   band_ = std::move(bands[static_cast<size_t>(best)]);
   result.stalled = band_->stalled();
   result.status = TebResult::Status::kOk;

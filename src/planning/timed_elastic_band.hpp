@@ -54,7 +54,6 @@ struct TebResult {
   std::string message;      ///< why, when not kOk
   int candidates = 0;       ///< bands optimised this cycle
   int skipped_people = 0;   ///< predictions rejected as unusable
-  bool switched_class = false;  ///< a band of another homotopy class replaced the current one
   /// The warm start was dropped for a fresh band that was cheaper (selection cost, with
   /// selection_cost_hysteresis) before either was optimised.
   bool reinitialised = false;
