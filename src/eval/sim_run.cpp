@@ -211,6 +211,11 @@ RunResult run_scenario(const sim::Scenario& sc, const RunOptions& options) {
                     {"people", people},
                     {"metrics", compute_metrics(traces)},
                     {"behaviour_transitions", transitions}};
+  if (const auto* pc = dynamic_cast<const PipelineController*>(controller.get())) {
+    nlohmann::json counts = nlohmann::json::object();
+    for (const auto& [reason, count] : pc->pipeline().perception().input_counts()) counts[reason] = count;
+    result.summary["perception_input"] = counts;
+  }
   std::filesystem::create_directories(options.out_dir);
   result.summary_path = options.out_dir / "summary.json";
   std::ofstream(result.summary_path) << result.summary.dump(2) << "\n";

@@ -49,6 +49,26 @@ bool FullPerception::push_points(const PointFrame& frame) {
   return true;
 }
 
+std::vector<std::pair<std::string, std::uint64_t>> FullPerception::input_counts() const {
+  const lio::OdometryCounters& o = odometry_->counters();
+  return {{"imu_rejected", counters_.imu_rejected},
+          {"frames_rejected", counters_.frames_rejected},
+          {"frames_initializing", counters_.frames_initializing},
+          {"frames_diverged", counters_.frames_diverged},
+          {"frames_not_perceived", counters_.frames_not_perceived},
+          {"initial_pose_rejected", counters_.initial_pose_rejected},
+          {"odometry.imu_nonfinite", o.imu_nonfinite},
+          {"odometry.imu_out_of_order", o.imu_out_of_order},
+          {"odometry.imu_gaps", o.imu_gaps},
+          {"odometry.imu_saturated_axes", o.imu_saturated_axes},
+          {"odometry.points_nonfinite", o.points_nonfinite},
+          {"odometry.points_blind", o.points_blind},
+          {"odometry.points_late", o.points_late},
+          {"odometry.frames_before_init", o.frames_before_init},
+          {"odometry.rejected_updates", o.rejected_updates},
+          {"odometry.divergences", o.divergences}};
+}
+
 void FullPerception::set_initial_pose(const Pose3& T_map_base, Time t) {
   if (!std::isfinite(t) || !T_map_base.t.allFinite() || !T_map_base.q.coeffs().allFinite()) {
     ++counters_.initial_pose_rejected;

@@ -68,6 +68,8 @@ class FullPerception final : public PerceptionFrontEnd {
 
   const Counters& counters() const { return counters_; }
   const lio::OdometryCounters& odometry_counters() const { return odometry_->counters(); }
+  /// counters() and odometry_counters(), the latter's names prefixed "odometry.".
+  std::vector<std::pair<std::string, std::uint64_t>> input_counts() const override;
   /// The perception state (TSDF, tracker), for diagnostics and tests.
   const perception::PerceptionStep& perception() const { return step_; }
 

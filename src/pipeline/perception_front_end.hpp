@@ -9,6 +9,7 @@
 // The Pipeline forwards every push_* call, calls update(t) once per cycle, then reads the
 // accessors. A front end never sees the planning side.
 
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <span>
@@ -87,6 +88,12 @@ class PerceptionFrontEnd {
   /// Wall-clock ms the last update spent on odometry and on perception.
   virtual double odometry_ms() const = 0;
   virtual double perception_ms() const = 0;
+
+  /// What the front end has refused or could not use so far, each reason with its cumulative
+  /// count (a run's summary lists them, so that no input is lost unnoticed). The push_*
+  /// functions' return values say the same per call; a front end that counts nothing beyond
+  /// them returns none.
+  virtual std::vector<std::pair<std::string, std::uint64_t>> input_counts() const { return {}; }
 };
 
 /// The front end `config.perception` names; throws std::invalid_argument for an unknown one.

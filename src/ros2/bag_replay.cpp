@@ -247,6 +247,8 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
   for (const behavior::Transition& tr : pipe.behavior().transitions())
     transitions.push_back({{"t", tr.t}, {"from", behavior::to_string(tr.from)}, {"to", behavior::to_string(tr.to)},
                            {"reason", tr.reason}});
+  nlohmann::json perception_input = nlohmann::json::object();
+  for (const auto& [reason, count] : pipe.perception().input_counts()) perception_input[reason] = count;
   nlohmann::json summary = {{"bag", bag.string()},
                             {"topics", {{"lidar", lidar_topic}, {"imu", imu_topic}, {"odometry", odometry_topic}}},
                             {"lidar", lidar.json()},
@@ -257,6 +259,7 @@ nlohmann::json replay_bag(const std::filesystem::path& bag, const ReplayConfig& 
                             {"cycles", cycles},
                             {"stopped_cycles", stopped_cycles},
                             {"perception", config.pipeline.perception},
+                            {"perception_input", perception_input},
                             {"input_error", input_error},
                             {"behaviour_transitions", transitions}};
   std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";

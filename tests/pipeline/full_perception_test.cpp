@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <string>
 
 #include "pipeline/pipeline.hpp"
 #include "sim/scenario.hpp"
@@ -229,6 +230,14 @@ TEST(FullPerception, BadInputIsRefusedOrCountedNeverACrash) {
   EXPECT_LT((fp.trajectory().back().pose.t - start_pose(rec.scenario).t).norm(), 0.05);
   EXPECT_EQ(fp.counters().imu_rejected, 1u);
   EXPECT_EQ(fp.counters().frames_rejected, 2u);
+  // What a run's summary lists (perception_input): every count above, by name.
+  std::map<std::string, std::uint64_t> counts;
+  for (const auto& [reason, count] : fp.input_counts()) EXPECT_TRUE(counts.emplace(reason, count).second) << reason;
+  EXPECT_EQ(counts.at("imu_rejected"), 1u);
+  EXPECT_EQ(counts.at("frames_rejected"), 2u);
+  EXPECT_EQ(counts.at("initial_pose_rejected"), 1u);
+  EXPECT_EQ(counts.at("odometry.points_nonfinite"), fp.odometry_counters().points_nonfinite);
+  EXPECT_EQ(counts.at("odometry.imu_gaps"), fp.odometry_counters().imu_gaps);
 }
 
 }  // namespace
