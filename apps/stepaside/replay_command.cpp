@@ -80,11 +80,11 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--odometry-topic", args->odometry_topic, "External odometry topic (default: detected; none: not used)");
   cmd->add_option("--perception", args->perception,
                   "Pipeline perception mode: full (LiDAR and IMU) or truth (the pose from the bag's odometry, no "
-                  "people) (default: the --config's, else truth)")
+                  "people); default: the --config's, else truth")
       ->check(CLI::IsMember({"truth", "full"}));
   cmd->add_option("--accel-in-g", args->accel_in_g,
-                  "IMU acceleration is in g: true for the Livox driver, false for bags of `stepaside sim --dds` "
-                  "(default: the --config's imu_accel_in_g, else true)");
+                  "IMU acceleration is in g: true for the Livox driver, false for bags of `stepaside sim --dds`; "
+                  "default: the --config's imu_accel_in_g, else true");
   cmd->add_option("--initial-pose", args->initial_pose,
                   "X Y Z YAW (m, rad): where the base stands at the bag's first LiDAR frame (full perception's odometry starts there)")
       ->expected(4);

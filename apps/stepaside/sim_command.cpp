@@ -66,8 +66,10 @@ void run_dds(const SimArgs& args, const sim::Scenario& sc) {
   fmt::print("  commands received: {}   collisions: {}   goal reached: {}\n", s["commands_received"].get<std::size_t>(),
              s["collisions"].get<std::size_t>(),
              s["goal_reached"].get<bool>() ? fmt::format("yes, at {:.1f} s", s["time_to_goal_s"].get<double>()) : "no");
-  if (mcap) fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
-  if (mcap) print_mcap_dropped(*mcap);
+  if (mcap) {
+    fmt::print("  MCAP log (Foxglove): {}\n", (args.out / "run.mcap").string());
+    print_mcap_dropped(*mcap);
+  }
   fmt::print("  summary: {}\n", (args.out / "summary.json").string());
   if (report) fmt::print("report: {}\n", std::filesystem::absolute(report_path).string());
 }
@@ -139,8 +141,7 @@ void add_sim_command(CLI::App& app) {
   sim->add_option("--seed", args->seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
   sim->add_option("--duration", args->duration, "Override the scenario's duration, s")->check(CLI::PositiveNumber);
   sim->add_option("--controller", args->controller,
-                  "Who drives the robot (default: the scenario's `controller`, else passive; README, "
-                  "\"Controllers\")")
+                  "Who drives the robot (default: the scenario's `controller`, else passive)")
       ->check(CLI::IsMember(eval::controller_names()));
   sim->add_option("--config", args->config,
                   "Pipeline settings for the proactive, conventional and orca controllers (YAML, any subset of "
