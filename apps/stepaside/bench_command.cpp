@@ -15,6 +15,7 @@
 #include "eval/sim_run.hpp"
 #include "eval/suite.hpp"
 #include "formats/yaml_config.hpp"
+#include "pipeline/perception_front_end.hpp"
 
 namespace stepaside::cli {
 
@@ -25,7 +26,7 @@ struct BenchArgs {
   std::filesystem::path out = "out/bench";
   int seeds = 1;
   std::vector<std::string> controllers;
-  std::vector<std::string> perceptions = {"truth", "full"};
+  std::vector<std::string> perceptions = pipeline::perception_names();
   std::vector<std::string> scenarios;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool no_reports = false;
@@ -84,7 +85,7 @@ void add_bench_command(CLI::App& app) {
                   "controllers run once)")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::IsMember({"truth", "full"}));
+      ->check(CLI::IsMember(pipeline::perception_names()));
   cmd->add_option("--scenarios", args->scenarios, "Only these scenarios of the suite (comma-separated names)")
       ->delimiter(',');
   cmd->add_option("--config", args->config,

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "eval/run_report.hpp"
 #include "formats/yaml_config.hpp"
+#include "pipeline/perception_front_end.hpp"
 #include "ros2/bag_replay.hpp"
 
 namespace stepaside::cli {
@@ -81,7 +82,7 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--perception", args->perception,
                   "Pipeline perception mode: full (LiDAR and IMU) or truth (the pose from the bag's odometry, no "
                   "people); default: the --config's, else truth")
-      ->check(CLI::IsMember({"truth", "full"}));
+      ->check(CLI::IsMember(pipeline::perception_names()));
   cmd->add_option("--accel-in-g", args->accel_in_g,
                   "IMU acceleration is in g: true for the Livox driver, false for bags of `stepaside sim --dds`; "
                   "default: the --config's imu_accel_in_g, else true");

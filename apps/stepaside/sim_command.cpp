@@ -11,6 +11,7 @@
 #include "eval/run_report.hpp"
 #include "eval/sim_run.hpp"
 #include "formats/yaml_config.hpp"
+#include "pipeline/perception_front_end.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "ros2/dds_sim.hpp"
 #include "ros2/node_config.hpp"
@@ -151,7 +152,7 @@ void add_sim_command(CLI::App& app) {
   sim->add_option("--perception", args->perception,
                   "Where the pipeline controllers get people and the pose: truth (ground truth) or full (LiDAR "
                   "and IMU only); overrides --config (default: the --config's, else truth)")
-      ->check(CLI::IsMember({"truth", "full"}));
+      ->check(CLI::IsMember(pipeline::perception_names()));
   sim->add_option("--record", args->record,
                   "Also write the sensor stream (LiDAR with per-point time and labels, IMU, true poses, people) "
                   "to this directory (docs/recording.md)");

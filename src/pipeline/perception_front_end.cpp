@@ -11,6 +11,8 @@
 
 namespace stepaside::pipeline {
 
+std::vector<std::string> perception_names() { return {"truth", "full"}; }
+
 std::unique_ptr<PerceptionFrontEnd> make_perception_front_end(const PipelineConfig& config) {
   // The local map's corners are the farthest a static point can matter.
   const double reach = 0.5 * config.costmap.size * std::sqrt(2.0);

@@ -96,6 +96,9 @@ class PerceptionFrontEnd {
   virtual std::vector<std::pair<std::string, std::uint64_t>> input_counts() const { return {}; }
 };
 
+/// The names `config.perception` may take: truth, full.
+std::vector<std::string> perception_names();
+
 /// The front end `config.perception` names; throws std::invalid_argument for an unknown one.
 std::unique_ptr<PerceptionFrontEnd> make_perception_front_end(const PipelineConfig& config);
 
