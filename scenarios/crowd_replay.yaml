@@ -18,11 +18,12 @@
 # The run lasts 5 s longer than the recorded window: those still in the scene walk out
 # (walk_out) and nobody new comes. The duration is the robot's time limit, set as in the other
 # navigation scenarios: 2 s warm-up, 18 m at 0.8 m/s is 22.5 s, and the rest (15.5 s, the median
-# of the 11-20 s that those give their one to three people) is for up to 20 encounters. With the
-# limit at the window's 35 s, 2 of 20 seeds ended 0.3-0.6 m short, waiting beside a goal that lies
-# about 1 m from a lane walked every 3 s; with the recording running on to a 42 s limit
-# (window [106, 148]), 2-5 of 20 did: a robot that keeps out of every walker's 1.2 m cannot reach
-# a goal within 1.2 m of a lane that never empties (docs/benchmark.md).
+# of the 11-20 s that those give their one to three people) is for up to 20 encounters. It was
+# set so after the 35 s of the window left 2 of 20 seeds 0.3-0.6 m short, waiting beside a goal
+# that lies 1-1.3 m from a lane walked every 3 s; they reach it by 35.6 s, once nobody new comes.
+# With the recording running on to a 42 s limit (window [106, 148]) 2-5 of 20 end short: a robot
+# that keeps out of every walker's 1.2 m steps onto such a goal only in a long enough gap, and
+# in a crowd that keeps coming it may wait until the limit (docs/benchmark.md).
 # Needs the shared data folder next to the checkout: without it the scenario does not load
 # (and `stepaside bench` skips it with a message).
 name: crowd_replay
